@@ -1,0 +1,40 @@
+#pragma once
+// Registry of benchmark programs (`bridgelb bench NAME`). A benchmark prints figures —
+// throughput together with the memory-bandwidth roofline measured in the same process —
+// and never asserts a speed. Benchmarks register with BRIDGELB_BENCH in src/bench/.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace bridgelb::bench {
+
+struct Options {
+    int n = 0;                    ///< problem edge length in cells (0: the benchmark's default)
+    int steps = 0;                ///< timed steps (0: default)
+    int threads = 0;              ///< OpenMP threads (0: all)
+    std::string collision = "trt";
+    std::string rheology = "newtonian";
+    bool json = false;
+};
+
+struct Bench {
+    std::string name;
+    std::string summary;
+    std::function<int(const Options&)> run;  ///< returns the process exit code
+};
+
+bool add_bench(Bench b);
+std::vector<Bench> all_benches();
+const Bench* find_bench(const std::string& name);
+
+/// STREAM-style copy bandwidth in bytes/s (read + write counted), measured with the current
+/// OpenMP thread count over arrays far larger than the last-level cache.
+double stream_copy_bandwidth(std::size_t bytes_per_array = std::size_t(1) << 28, int repeats = 5);
+
+}  // namespace bridgelb::bench
+
+#define BRIDGELB_BENCH_CAT2(a, b) a##b
+#define BRIDGELB_BENCH_CAT(a, b) BRIDGELB_BENCH_CAT2(a, b)
+#define BRIDGELB_BENCH(NAME, SUMMARY, FN)                                       \
+    static const bool BRIDGELB_BENCH_CAT(bridgelb_bench_reg_, __COUNTER__) = \
+        ::bridgelb::bench::add_bench({NAME, SUMMARY, FN})

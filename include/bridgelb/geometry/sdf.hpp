@@ -1,0 +1,71 @@
+#pragma once
+// Signed-distance description of the flow domain: primitives and set operations.
+// Convention: sdf(p) < 0 inside the shape. The scene's shape is the *fluid* region, so the
+// fluid solver voxelises sdf < 0 as fluid and the DEM treats sdf ≥ 0 as wall.
+//
+// Primitives return exact Euclidean distances. Set operations combine them with min/max
+// (Ricci 1973; Hart 1996, "Sphere tracing"), which keeps the zero set exact but makes the
+// value a bound away from it; code that needs the true nearest wall point (DEM contacts at
+// the fracture mouth edges) uses closest_boundary_point(), which trims each operand's
+// boundary by the other operand and falls back to the operands' intersection curve.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bridgelb/core/vec3.hpp"
+
+namespace bridgelb::geometry {
+
+class Shape {
+public:
+    virtual ~Shape() = default;
+    /// Signed distance, negative inside.
+    virtual double sdf(const Vec3& p) const = 0;
+    /// Nearest point on this shape's boundary. Exact for primitives; see the file comment
+    /// for set operations.
+    virtual Vec3 closest_boundary_point(const Vec3& p) const;
+    /// Outward unit normal at (or near) p, from the gradient of sdf.
+    Vec3 normal(const Vec3& p) const;
+    /// Axis-aligned bounding box of the interior (may be loose for set operations).
+    virtual void bounds(Vec3& lo, Vec3& hi) const = 0;
+    bool inside(const Vec3& p) const { return sdf(p) < 0.0; }
+};
+
+using ShapePtr = std::shared_ptr<const Shape>;
+
+/// Axis-aligned box [lo, hi].
+ShapePtr make_box(const Vec3& lo, const Vec3& hi);
+/// Sphere of the given centre and radius.
+ShapePtr make_sphere(const Vec3& centre, double radius);
+/// Finite capped cylinder: from `base` along unit `axis` for `length`, of `radius`.
+ShapePtr make_cylinder(const Vec3& base, const Vec3& axis, double radius, double length);
+/// Slab between the planes n·p = offset ± half_thickness (n normalised here).
+ShapePtr make_slab(const Vec3& normal, double offset, double half_thickness);
+/// Half-space n·p ≤ offset.
+ShapePtr make_half_space(const Vec3& normal, double offset);
+
+ShapePtr make_union(std::vector<ShapePtr> parts);
+ShapePtr make_intersection(std::vector<ShapePtr> parts);
+/// a minus b.
+ShapePtr make_difference(ShapePtr a, ShapePtr b);
+/// Rigid transform: the shape rotated by `rotation` (orthonormal) and then moved by
+/// `translation`, i.e. p_world = R p_local + t.
+ShapePtr make_transform(ShapePtr shape, const Eigen::Matrix3d& rotation, const Vec3& translation);
+
+/// Rotation taking the unit vector `from` onto the unit vector `to` (Rodrigues).
+Eigen::Matrix3d rotation_between(const Vec3& from, const Vec3& to);
+
+/// The reference study's wellbore (Lee et al. 2022, §2.2, Fig. 2): a pipe of diameter
+/// `pipe_diameter` and length `pipe_length` along +x from the origin, axis through (0,0,0),
+/// with one axial fracture of `fracture_length` (along x, centred on the pipe), `fracture_height`
+/// (radial extent beyond the pipe wall, along +y) and `aperture` (along z, centred on the axis).
+struct WellboreDims {
+    double pipe_diameter = 25.4e-3;
+    double pipe_length = 368.3e-3;
+    double fracture_length = 342.9e-3;
+    double fracture_height = 25.4e-3;
+    double aperture = 3.0e-3;
+};
+ShapePtr make_wellbore(const WellboreDims& d);
+
+}  // namespace bridgelb::geometry

@@ -1,0 +1,111 @@
+#include "bridgelb/app/cli.hpp"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "bridgelb/bench/registry.hpp"
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/validation/registry.hpp"
+
+namespace bridgelb::app {
+namespace {
+
+int run_validations(const std::vector<std::string>& names, bool all, bool list, bool json) {
+    using namespace validation;
+    if (list) {
+        for (auto& c : all_cases()) std::cout << c.name << "  —  " << c.summary << "\n";
+        return 0;
+    }
+    std::vector<const Case*> todo;
+    if (all) {
+        static auto cases = all_cases();
+        for (auto& c : cases) todo.push_back(&c);
+    }
+    for (auto& n : names) {
+        const Case* c = find_case(n);
+        if (!c) {
+            std::string known;
+            for (auto& k : all_cases()) known += " " + k.name;
+            throw InputError("unknown validation case '" + n + "'; known cases:" + known);
+        }
+        todo.push_back(c);
+    }
+    if (todo.empty()) throw InputError("validate: give case names, --all or --list");
+    bool ok = true;
+    for (const Case* c : todo) {
+        Result r = c->run();
+        ok = ok && r.pass;
+        if (json) {
+            std::cout << to_json(r).dump() << std::endl;
+        } else {
+            std::cout << (r.pass ? "PASS " : "FAIL ") << r.name << ": " << r.quantity << " = "
+                      << r.value << " (reference " << r.reference << ", error " << r.rel_error
+                      << ", tolerance " << r.tolerance << ") — " << r.source << "\n";
+        }
+    }
+    return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"bridgelb — lattice-Boltzmann + DEM simulator of LCM fracture plugging"};
+    app.require_subcommand(1);
+    int threads = 0;
+    app.add_option("--threads", threads, "OpenMP threads (default: all cores)");
+
+    auto* val = app.add_subcommand("validate", "run validation cases against analytic/published data");
+    std::vector<std::string> val_names;
+    bool val_all = false, val_list = false, val_json = false;
+    val->add_option("names", val_names, "case names");
+    val->add_flag("--all", val_all, "run every case");
+    val->add_flag("--list", val_list, "list the cases");
+    val->add_flag("--json", val_json, "print one JSON object per case");
+
+    auto* bench = app.add_subcommand("bench", "benchmarks that print throughput and the roofline");
+    std::string bench_name;
+    bench::Options bo;
+    bench->add_option("name", bench_name, "benchmark name")->required();
+    bench->add_option("--n", bo.n, "edge length in cells");
+    bench->add_option("--steps", bo.steps, "timed steps");
+    bench->add_option("--collision", bo.collision, "bgk | trt");
+    bench->add_option("--rheology", bo.rheology, "rheology law");
+    bench->add_option("--threads", bo.threads, "OpenMP threads");
+    bench->add_flag("--json", bo.json, "print JSON");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    try {
+        if (threads > 0) omp_set_num_threads(threads);
+        if (*val) return run_validations(val_names, val_all, val_list, val_json);
+        if (*bench) {
+            const bench::Bench* b = bench::find_bench(bench_name);
+            if (!b) {
+                std::string known;
+                for (auto& k : bench::all_benches()) known += " " + k.name;
+                throw InputError("unknown benchmark '" + bench_name + "'; known:" + known);
+            }
+            if (bo.threads > 0) omp_set_num_threads(bo.threads);
+            return b->run(bo);
+        }
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << std::endl;
+        return 2;
+    } catch (const RunError& e) {
+        std::cerr << "run failed: " << e.what() << std::endl;
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "internal error: " << e.what() << std::endl;
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace bridgelb::app

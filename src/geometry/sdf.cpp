@@ -1,0 +1,295 @@
+#include "bridgelb/geometry/sdf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bridgelb::geometry {
+namespace {
+
+constexpr double kGradStep = 1e-7;  // metres; well below any feature, above round-off
+
+class Box final : public Shape {
+public:
+    Box(const Vec3& lo, const Vec3& hi) : c_((lo + hi) / 2), h_((hi - lo) / 2) {}
+    double sdf(const Vec3& p) const override {
+        Vec3 q = (p - c_).cwiseAbs() - h_;
+        return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override { lo = c_ - h_, hi = c_ + h_; }
+
+private:
+    Vec3 c_, h_;
+};
+
+class Sphere final : public Shape {
+public:
+    Sphere(const Vec3& c, double r) : c_(c), r_(r) {}
+    double sdf(const Vec3& p) const override { return (p - c_).norm() - r_; }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        lo = c_.array() - r_, hi = c_.array() + r_;
+    }
+
+private:
+    Vec3 c_;
+    double r_;
+};
+
+class Cylinder final : public Shape {
+public:
+    Cylinder(const Vec3& base, const Vec3& axis, double r, double len)
+        : a_(axis.normalized()), r_(r), hl_(len / 2) {
+        c_ = base + a_ * hl_;
+    }
+    double sdf(const Vec3& p) const override {
+        Vec3 d = p - c_;
+        double along = d.dot(a_);
+        double radial = (d - along * a_).norm();
+        double qx = radial - r_, qy = std::abs(along) - hl_;
+        return std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0);
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        // Exact box of a capped cylinder: per axis, half-extent = hl|a_i| + r sqrt(1 - a_i^2).
+        Vec3 e;
+        for (int i = 0; i < 3; ++i)
+            e[i] = hl_ * std::abs(a_[i]) + r_ * std::sqrt(std::max(0.0, 1 - a_[i] * a_[i]));
+        lo = c_ - e, hi = c_ + e;
+    }
+
+private:
+    Vec3 a_, c_;
+    double r_, hl_;
+};
+
+class Slab final : public Shape {
+public:
+    Slab(const Vec3& n, double off, double h) : n_(n.normalized()), off_(off / n.norm()), h_(h) {}
+    double sdf(const Vec3& p) const override { return std::abs(n_.dot(p) - off_) - h_; }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(-inf), hi.setConstant(inf);
+        for (int i = 0; i < 3; ++i)
+            if (std::abs(std::abs(n_[i]) - 1.0) < 1e-12)
+                lo[i] = (off_ - h_) * n_[i], hi[i] = (off_ + h_) * n_[i];
+        for (int i = 0; i < 3; ++i)
+            if (lo[i] > hi[i]) std::swap(lo[i], hi[i]);
+    }
+
+private:
+    Vec3 n_;
+    double off_, h_;
+};
+
+class HalfSpace final : public Shape {
+public:
+    HalfSpace(const Vec3& n, double off) : n_(n.normalized()), off_(off / n.norm()) {}
+    double sdf(const Vec3& p) const override { return n_.dot(p) - off_; }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(-inf), hi.setConstant(inf);
+    }
+
+private:
+    Vec3 n_;
+    double off_;
+};
+
+// Alternating projection onto two boundaries converges to a point of their intersection
+// curve (for transversal surfaces); started from the trimmed candidate it lands on the edge
+// nearest to it, which for the wellbore's straight mouth edges is the exact nearest point.
+Vec3 project_to_intersection(const Shape& a, const Shape& b, Vec3 q) {
+    for (int it = 0; it < 60; ++it) {
+        Vec3 prev = q;
+        q = b.closest_boundary_point(a.closest_boundary_point(q));
+        if ((q - prev).norm() < 1e-13) break;
+    }
+    return q;
+}
+
+// Boundary of a set operation = parts of each operand's boundary kept by `keep(point, i)`.
+template <class Keep>
+Vec3 trimmed_closest(const std::vector<ShapePtr>& parts, const Vec3& p, Keep keep) {
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 best_q = p;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        Vec3 q = parts[i]->closest_boundary_point(p);
+        if (!keep(q, i)) {
+            // Trimmed away by some other operand: the nearest kept point lies on an edge.
+            for (std::size_t j = 0; j < parts.size(); ++j) {
+                if (j == i) continue;
+                Vec3 e = project_to_intersection(*parts[i], *parts[j], q);
+                if (keep(e, i) && (e - p).norm() < best) best = (e - p).norm(), best_q = e;
+            }
+            continue;
+        }
+        if ((q - p).norm() < best) best = (q - p).norm(), best_q = q;
+    }
+    return best_q;
+}
+
+class Union final : public Shape {
+public:
+    explicit Union(std::vector<ShapePtr> parts) : parts_(std::move(parts)) {}
+    double sdf(const Vec3& p) const override {
+        double d = std::numeric_limits<double>::infinity();
+        for (auto& s : parts_) d = std::min(d, s->sdf(p));
+        return d;
+    }
+    Vec3 closest_boundary_point(const Vec3& p) const override {
+        constexpr double tol = 1e-12;
+        return trimmed_closest(parts_, p, [&](const Vec3& q, std::size_t i) {
+            for (std::size_t j = 0; j < parts_.size(); ++j)
+                if (j != i && parts_[j]->sdf(q) < -tol) return false;
+            return true;
+        });
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(inf), hi.setConstant(-inf);
+        for (auto& s : parts_) {
+            Vec3 l, h;
+            s->bounds(l, h);
+            lo = lo.cwiseMin(l), hi = hi.cwiseMax(h);
+        }
+    }
+
+private:
+    std::vector<ShapePtr> parts_;
+};
+
+class Intersection final : public Shape {
+public:
+    explicit Intersection(std::vector<ShapePtr> parts) : parts_(std::move(parts)) {}
+    double sdf(const Vec3& p) const override {
+        double d = -std::numeric_limits<double>::infinity();
+        for (auto& s : parts_) d = std::max(d, s->sdf(p));
+        return d;
+    }
+    Vec3 closest_boundary_point(const Vec3& p) const override {
+        constexpr double tol = 1e-12;
+        return trimmed_closest(parts_, p, [&](const Vec3& q, std::size_t i) {
+            for (std::size_t j = 0; j < parts_.size(); ++j)
+                if (j != i && parts_[j]->sdf(q) > tol) return false;
+            return true;
+        });
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(-inf), hi.setConstant(inf);
+        for (auto& s : parts_) {
+            Vec3 l, h;
+            s->bounds(l, h);
+            lo = lo.cwiseMax(l), hi = hi.cwiseMin(h);
+        }
+    }
+
+private:
+    std::vector<ShapePtr> parts_;
+};
+
+class Complement final : public Shape {
+public:
+    explicit Complement(ShapePtr s) : s_(std::move(s)) {}
+    double sdf(const Vec3& p) const override { return -s_->sdf(p); }
+    Vec3 closest_boundary_point(const Vec3& p) const override {
+        return s_->closest_boundary_point(p);
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(-inf), hi.setConstant(inf);
+    }
+
+private:
+    ShapePtr s_;
+};
+
+class Transform final : public Shape {
+public:
+    Transform(ShapePtr s, const Eigen::Matrix3d& r, const Vec3& t) : s_(std::move(s)), r_(r), t_(t) {}
+    double sdf(const Vec3& p) const override { return s_->sdf(r_.transpose() * (p - t_)); }
+    Vec3 closest_boundary_point(const Vec3& p) const override {
+        return r_ * s_->closest_boundary_point(r_.transpose() * (p - t_)) + t_;
+    }
+    void bounds(Vec3& lo, Vec3& hi) const override {
+        Vec3 l, h;
+        s_->bounds(l, h);
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        lo.setConstant(inf), hi.setConstant(-inf);
+        if (!l.allFinite() || !h.allFinite()) {
+            lo.setConstant(-inf), hi.setConstant(inf);
+            return;
+        }
+        for (int c = 0; c < 8; ++c) {
+            Vec3 corner((c & 1) ? h[0] : l[0], (c & 2) ? h[1] : l[1], (c & 4) ? h[2] : l[2]);
+            Vec3 w = r_ * corner + t_;
+            lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
+        }
+    }
+
+private:
+    ShapePtr s_;
+    Eigen::Matrix3d r_;
+    Vec3 t_;
+};
+
+}  // namespace
+
+Vec3 Shape::normal(const Vec3& p) const {
+    Vec3 g;
+    for (int i = 0; i < 3; ++i) {
+        Vec3 a = p, b = p;
+        a[i] += kGradStep, b[i] -= kGradStep;
+        g[i] = (sdf(a) - sdf(b)) / (2 * kGradStep);
+    }
+    double n = g.norm();
+    return n > 0 ? Vec3(g / n) : Vec3(0, 0, 1);
+}
+
+Vec3 Shape::closest_boundary_point(const Vec3& p) const {
+    // Exact for a true distance function away from its medial axis: step back along the
+    // gradient by the distance.
+    return p - sdf(p) * normal(p);
+}
+
+ShapePtr make_box(const Vec3& lo, const Vec3& hi) { return std::make_shared<Box>(lo, hi); }
+ShapePtr make_sphere(const Vec3& c, double r) { return std::make_shared<Sphere>(c, r); }
+ShapePtr make_cylinder(const Vec3& base, const Vec3& axis, double r, double len) {
+    return std::make_shared<Cylinder>(base, axis, r, len);
+}
+ShapePtr make_slab(const Vec3& n, double off, double h) { return std::make_shared<Slab>(n, off, h); }
+ShapePtr make_half_space(const Vec3& n, double off) { return std::make_shared<HalfSpace>(n, off); }
+ShapePtr make_union(std::vector<ShapePtr> parts) { return std::make_shared<Union>(std::move(parts)); }
+ShapePtr make_intersection(std::vector<ShapePtr> parts) {
+    return std::make_shared<Intersection>(std::move(parts));
+}
+ShapePtr make_difference(ShapePtr a, ShapePtr b) {
+    return make_intersection({std::move(a), std::make_shared<Complement>(std::move(b))});
+}
+ShapePtr make_transform(ShapePtr s, const Eigen::Matrix3d& r, const Vec3& t) {
+    return std::make_shared<Transform>(std::move(s), r, t);
+}
+
+Eigen::Matrix3d rotation_between(const Vec3& from, const Vec3& to) {
+    Vec3 a = from.normalized(), b = to.normalized();
+    Vec3 v = a.cross(b);
+    double c = a.dot(b);
+    if (c < -1 + 1e-12) {  // opposite: rotate by π about any axis normal to a
+        Vec3 axis = a.unitOrthogonal();
+        return 2 * axis * axis.transpose() - Eigen::Matrix3d::Identity();
+    }
+    Eigen::Matrix3d k;
+    k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return Eigen::Matrix3d::Identity() + k + k * k / (1 + c);
+}
+
+ShapePtr make_wellbore(const WellboreDims& d) {
+    const double r = d.pipe_diameter / 2;
+    auto pipe = make_cylinder(Vec3(0, 0, 0), Vec3(1, 0, 0), r, d.pipe_length);
+    const double x0 = (d.pipe_length - d.fracture_length) / 2;
+    // The slot starts on the axis so that it cuts cleanly through the pipe wall.
+    auto slot = make_box(Vec3(x0, 0, -d.aperture / 2),
+                         Vec3(x0 + d.fracture_length, r + d.fracture_height, d.aperture / 2));
+    return make_union({pipe, slot});
+}
+
+}  // namespace bridgelb::geometry

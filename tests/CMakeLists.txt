@@ -1,0 +1,28 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+# Unit tests: every tests/unit/*.cpp goes into one GoogleTest binary (ctest label "unit").
+file(GLOB BRIDGELB_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(bridgelb_unit_tests ${BRIDGELB_UNIT_TESTS})
+target_link_libraries(bridgelb_unit_tests PRIVATE ${BRIDGELB_WHOLE} GTest::gtest GTest::gtest_main)
+gtest_discover_tests(bridgelb_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Validation cases: `bridgelb validate NAME --json`, one ctest each (label "validation").
+# Each module lists its cases in tests/validation/<module>.cmake.
+function(bridgelb_add_validation name)
+  cmake_parse_arguments(V "" "TIMEOUT" "" ${ARGN})
+  if(NOT V_TIMEOUT)
+    set(V_TIMEOUT 600)
+  endif()
+  add_test(NAME validate.${name} COMMAND bridgelb validate ${name} --json)
+  set_tests_properties(validate.${name} PROPERTIES LABELS validation TIMEOUT ${V_TIMEOUT})
+endfunction()
+file(GLOB BRIDGELB_VALIDATION_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cmake)
+foreach(f ${BRIDGELB_VALIDATION_LISTS})
+  include(${f})
+endforeach()
+
+# Other integration tests (bad input, CLI behaviour) are listed in tests/integration.cmake.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/integration.cmake)
+endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 namespace bridgelb::validation {
@@ -51,6 +52,11 @@ std::vector<Case> all_cases() {
 const Case* find_case(const std::string& name) {
     auto it = table().find(name);
     return it == table().end() ? nullptr : &it->second;
+}
+
+std::string output_dir() {
+    const char* d = std::getenv("BRIDGELB_VALIDATION_OUT");
+    return d ? std::string(d) : std::string();
 }
 
 }  // namespace bridgelb::validation

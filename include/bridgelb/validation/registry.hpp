@@ -40,6 +40,10 @@ std::vector<Case> all_cases();
 /// nullptr when no case has that name.
 const Case* find_case(const std::string& name);
 
+/// Folder for a case's data series (CSV profiles for the validation plots), from the
+/// environment variable BRIDGELB_VALIDATION_OUT; empty when unset (then write nothing).
+std::string output_dir();
+
 }  // namespace bridgelb::validation
 
 #define BRIDGELB_VALIDATION_CAT2(a, b) a##b

@@ -1,0 +1,12 @@
+#pragma once
+// What `bridgelb run` passes to a mode's driver besides the case.
+#include <string>
+
+namespace bridgelb::app {
+struct RunOptions {
+    std::string out_dir;   ///< output folder (created by the caller, known writable)
+    int threads = 0;       ///< OpenMP threads (already applied)
+    bool progress = true;  ///< print the live progress line
+    std::string restart;   ///< checkpoint to continue from (empty: fresh start)
+};
+}  // namespace bridgelb::app

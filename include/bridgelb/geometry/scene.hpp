@@ -1,0 +1,23 @@
+#pragma once
+// The scene a case describes: the fluid region's shape and the simulated box around it.
+// Both the fluid (voxelised) and the DEM (wall contacts) read this one description.
+#include <string>
+
+#include "bridgelb/config/case.hpp"
+#include "bridgelb/geometry/sdf.hpp"
+
+namespace bridgelb::geometry {
+
+struct Scene {
+    std::string kind;     ///< geometry.shape
+    ShapePtr fluid;       ///< sdf < 0 inside the fluid
+    Vec3 lo, hi;          ///< simulated box (m)
+    double aperture = 0;  ///< fracture/slot aperture (m), 0 when the shape has none
+    double pipe_diameter = 0;
+    Vec3 gravity{0, 0, 0};
+};
+
+/// Builds the scene from the [geometry] keys; InputError on inconsistent dimensions.
+Scene build_scene(const config::Case& c);
+
+}  // namespace bridgelb::geometry

@@ -1,0 +1,80 @@
+// Case-file keys of the simulation core: what to run, the geometry, the lattice, the fluid,
+// the boundary faces and the output. Other modules add their own sections.
+#include "bridgelb/config/schema.hpp"
+
+namespace bridgelb::config {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void add_face(Schema& s, const std::string& face) {
+    const std::string p = "boundary." + face;
+    s.add(string_key(p + ".type", "condition on the " + face + " face of the domain box",
+                     "wall", {"wall", "periodic", "velocity", "pressure"}));
+    s.add(real_key(p + ".pressure", "Pa", "gauge pressure held on a pressure face", 0.0));
+    s.add(vec3_key(p + ".velocity", "m/s", "velocity imposed on a velocity face (mean velocity for a developed profile)",
+                   std::vector<double>{0, 0, 0}));
+    s.add(string_key(p + ".profile", "velocity face profile: uniform, or developed (parabolic over the face's fluid cells)",
+                     "uniform", {"uniform", "developed"}));
+}
+
+void add_core_keys(Schema& s) {
+    s.add(string_key("simulation.name", "run name, used for output file names", "run"));
+    s.add(string_key("simulation.mode", "what to simulate", "fluid",
+                     {"fluid", "dem", "resolved", "unresolved"}));
+    s.add(real_key("simulation.end_time", "s", "simulated time to reach (0: use simulation.steps)", 0.0, 0.0, kInf));
+    s.add(int_key("simulation.steps", "fluid steps to run when end_time is 0", 1000, 0, 1e12));
+    s.add(real_key("simulation.steady_tolerance", "1",
+                   "stop early when the relative change of the mean velocity per output interval falls below this (0: never)",
+                   0.0, 0.0, 1.0));
+    s.add(int_key("simulation.progress_interval", "steps between progress-line updates", 100, 1, 1e9));
+
+    s.add(string_key("geometry.shape", "flow domain: the reference wellbore (pipe + axial fracture), a slot, a pipe, or a box",
+                     "wellbore", {"wellbore", "slot", "pipe", "box"}));
+    s.add(real_key("geometry.pipe_diameter", "m", "wellbore / pipe diameter (Lee et al. 2022: 25.4 mm)", 25.4e-3, 0, kInf));
+    s.add(real_key("geometry.pipe_length", "m", "wellbore / pipe length along x (Lee et al. 2022: 368.3 mm)", 368.3e-3, 0, kInf));
+    s.add(real_key("geometry.fracture_length", "m", "fracture length along the pipe axis (Lee et al. 2022: 342.9 mm)", 342.9e-3, 0, kInf));
+    s.add(real_key("geometry.fracture_height", "m", "fracture extent beyond the pipe wall, along +y (Lee et al. 2022: 25.4 mm)", 25.4e-3, 0, kInf));
+    s.add(real_key("geometry.aperture", "m", "fracture or slot aperture, along z (Lee et al. 2022: 3 mm)", 3e-3, 0, kInf));
+    s.add(real_key("geometry.slot_length", "m", "slot shape: length along x", 10e-3, 0, kInf));
+    s.add(real_key("geometry.slot_height", "m", "slot shape: extent along y", 10e-3, 0, kInf));
+    s.add(vec3_key("geometry.domain_min", "m", "lower corner of the simulated box (default: the shape's bounds)", std::nullopt));
+    s.add(vec3_key("geometry.domain_max", "m", "upper corner of the simulated box (default: the shape's bounds)", std::nullopt));
+    s.add(vec3_key("geometry.gravity", "m/s²",
+                   "gravity in the geometry frame (pipe axis x, fracture along +y, aperture along z); sets the well's orientation",
+                   std::vector<double>{0, 0, 0}));
+
+    s.add(real_key("lattice.dx", "m", "lattice spacing (0: from lattice.cells_across)", 0.0, 0.0, kInf));
+    s.add(int_key("lattice.cells_across", "cells across lattice.across_length (used when lattice.dx is 0)", 12, 1, 1e5));
+    s.add(string_key("lattice.across", "which length lattice.cells_across resolves", "aperture",
+                     {"aperture", "pipe_diameter"}));
+    s.add(real_key("lattice.tau", "1", "target relaxation time; dt follows from it (0: use lattice.u_lattice)", 0.0, 0.0, kInf));
+    s.add(real_key("lattice.u_lattice", "1", "target lattice velocity of fluid.velocity_scale; dt follows (0: use lattice.tau)",
+                   0.0, 0.0, 1.0));
+    s.add(real_key("lattice.max_mach", "1", "largest Mach number accepted", 0.1, 0.0, 0.5));
+    s.add(real_key("lattice.tau_min", "1", "smallest relaxation time accepted", 0.505, 0.5, 10));
+    s.add(real_key("lattice.tau_max", "1", "largest relaxation time accepted", 10.0, 0.5, 1000));
+    s.add(string_key("lattice.collision", "collision operator", "trt", {"bgk", "trt"}));
+    s.add(real_key("lattice.trt_magic", "1", "TRT magic parameter Λ (3/16 makes halfway bounce-back exact for Poiseuille)",
+                   3.0 / 16.0, 0.0, 10.0));
+    s.add(string_key("lattice.walls", "wall scheme for curved walls", "bouzidi", {"halfway", "bouzidi"}));
+
+    s.add(real_key("fluid.density", "kg/m³", "fluid density (Lee et al. 2022: 2000)", 1000.0, 0.0, kInf));
+    s.add(real_key("fluid.viscosity", "Pa·s", "dynamic viscosity (Newtonian; reference value for τ otherwise)", 1e-3, 0.0, kInf));
+    s.add(real_key("fluid.velocity_scale", "m/s", "characteristic velocity U for dt, Ma and Re", 0.01, 0.0, kInf));
+    s.add(vec3_key("fluid.body_force", "N/m³", "uniform body-force density driving the flow (besides gravity)",
+                   std::vector<double>{0, 0, 0}));
+    s.add(real_key("fluid.max_lattice_velocity", "1", "a run whose lattice speed exceeds this stops as diverging", 0.3, 0.0, 1.0));
+
+    for (auto f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}) add_face(s, f);
+
+    s.add(real_key("output.interval", "s", "simulated time between output frames (0: use output.every)", 0.0, 0.0, kInf));
+    s.add(int_key("output.every", "steps between output frames when output.interval is 0 (0: only the last)", 0, 0, 1e12));
+    s.add(bool_key("output.vtk", "write VTK image data of the fluid", true));
+}
+
+}  // namespace
+
+BRIDGELB_SCHEMA(add_core_keys);
+
+}  // namespace bridgelb::config

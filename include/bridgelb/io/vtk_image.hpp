@@ -1,0 +1,31 @@
+#pragma once
+// VTK XML image data (.vti) through the VTK library: compressed binary, SI units, one value
+// per cell (cell data), with the case text, the git version and the units as field data.
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bridgelb::io {
+
+struct ImageField {
+    std::string name;   ///< e.g. "velocity [m/s]"
+    int components = 1;
+    std::vector<double> values;  ///< nx·ny·nz·components, x fastest
+};
+
+struct ImageData {
+    int nx = 0, ny = 0, nz = 0;  ///< cells
+    double origin[3] = {0, 0, 0};  ///< lower corner of the first cell, m
+    double spacing = 1;            ///< m
+    std::vector<ImageField> fields;
+    std::vector<std::uint8_t> flags;  ///< optional cell flags (0 fluid, 1 solid, ...)
+    std::map<std::string, std::string> metadata;  ///< stored as field data strings
+};
+
+/// Writes `path` atomically (temporary file, then rename). Throws RunError on failure and
+/// refuses to write non-finite values (NaN would poison the file for ParaView users).
+void write_vti(const std::string& path, const ImageData& img);
+
+}  // namespace bridgelb::io

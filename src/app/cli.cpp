@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "bridgelb/app/run.hpp"
 #include "bridgelb/bench/registry.hpp"
+#include "bridgelb/config/schema.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/validation/registry.hpp"
 
@@ -57,6 +59,25 @@ int main(int argc, char** argv) {
     int threads = 0;
     app.add_option("--threads", threads, "OpenMP threads (default: all cores)");
 
+    auto* run = app.add_subcommand("run", "run a case");
+    std::string run_case, out_dir, restart;
+    std::vector<std::string> sets;
+    bool quiet = false;
+    run->add_option("case", run_case, "case file (TOML)")->required();
+    run->add_option("--set", sets, "override a key: section.key=value (repeatable)");
+    run->add_option("--out", out_dir, "output folder (default: output.folder or out/<name>)");
+    run->add_option("--restart", restart, "continue from an HDF5 checkpoint");
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+    run->add_flag("--quiet", quiet, "no progress line");
+
+    auto* check = app.add_subcommand("check", "validate a case and print its lattice units, Ma, Re, tau");
+    std::string check_case;
+    std::vector<std::string> check_sets;
+    check->add_option("case", check_case, "case file (TOML)")->required();
+    check->add_option("--set", check_sets, "override a key: section.key=value (repeatable)");
+
+    auto* sch = app.add_subcommand("schema", "print every case-file key (Markdown)");
+
     auto* val = app.add_subcommand("validate", "run validation cases against analytic/published data");
     std::vector<std::string> val_names;
     bool val_all = false, val_list = false, val_json = false;
@@ -84,6 +105,16 @@ int main(int argc, char** argv) {
     }
     try {
         if (threads > 0) omp_set_num_threads(threads);
+        if (*run) {
+            RunOptions o;
+            o.out_dir = out_dir, o.threads = threads, o.progress = !quiet, o.restart = restart;
+            return run_case_file(run_case, sets, o);
+        }
+        if (*check) return check_case_file(check_case, check_sets);
+        if (*sch) {
+            std::cout << config::to_markdown(config::schema());
+            return 0;
+        }
         if (*val) return run_validations(val_names, val_all, val_list, val_json);
         if (*bench) {
             const bench::Bench* b = bench::find_bench(bench_name);

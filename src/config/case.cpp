@@ -14,7 +14,7 @@ namespace {
 
 std::string loc(const toml::node& n, const std::string& file) {
     auto& s = n.source();
-    if (s.begin.line == 0) return file;
+    if (s.begin.line == 0) return file + " (--set)";
     return fmt::format("{}:{}", file, s.begin.line);
 }
 

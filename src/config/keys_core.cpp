@@ -59,9 +59,9 @@ void add_core_keys(Schema& s) {
                    3.0 / 16.0, 0.0, 10.0));
     s.add(string_key("lattice.walls", "wall scheme for curved walls", "bouzidi", {"halfway", "bouzidi"}));
 
-    s.add(real_key("fluid.density", "kg/m³", "fluid density (Lee et al. 2022: 2000)", 1000.0, 0.0, kInf));
-    s.add(real_key("fluid.viscosity", "Pa·s", "dynamic viscosity (Newtonian; reference value for τ otherwise)", 1e-3, 0.0, kInf));
-    s.add(real_key("fluid.velocity_scale", "m/s", "characteristic velocity U for dt, Ma and Re", 0.01, 0.0, kInf));
+    s.add(positive_key("fluid.density", "kg/m³", "fluid density (Lee et al. 2022: 2000)", 1000.0));
+    s.add(positive_key("fluid.viscosity", "Pa·s", "dynamic viscosity (Newtonian; reference value for τ otherwise)", 1e-3));
+    s.add(positive_key("fluid.velocity_scale", "m/s", "characteristic velocity U for dt, Ma and Re", 0.01));
     s.add(vec3_key("fluid.body_force", "N/m³", "uniform body-force density driving the flow (besides gravity)",
                    std::vector<double>{0, 0, 0}));
     s.add(real_key("fluid.max_lattice_velocity", "1", "a run whose lattice speed exceeds this stops as diverging", 0.3, 0.0, 1.0));
@@ -70,6 +70,7 @@ void add_core_keys(Schema& s) {
 
     s.add(real_key("output.interval", "s", "simulated time between output frames (0: use output.every)", 0.0, 0.0, kInf));
     s.add(int_key("output.every", "steps between output frames when output.interval is 0 (0: only the last)", 0, 0, 1e12));
+    s.add(string_key("output.folder", "output folder (overridden by --out; default: out/<simulation.name>)", ""));
     s.add(bool_key("output.vtk", "write VTK image data of the fluid", true));
 }
 

@@ -81,6 +81,12 @@ Key real_key(std::string path, std::string unit, std::string help, std::optional
     return k;
 }
 
+Key positive_key(std::string path, std::string unit, std::string help, std::optional<double> def) {
+    Key k = real_key(std::move(path), std::move(unit), std::move(help), def, 0.0);
+    k.min_exclusive = true;
+    return k;
+}
+
 Key int_key(std::string path, std::string help, std::optional<long long> def, double min, double max) {
     Key k;
     k.path = std::move(path), k.type = Type::Int, k.unit = "1", k.help = std::move(help);

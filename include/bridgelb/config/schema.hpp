@@ -70,6 +70,8 @@ std::string generic_path(const std::string& path);
 Key real_key(std::string path, std::string unit, std::string help, std::optional<double> def,
              double min = -std::numeric_limits<double>::infinity(),
              double max = std::numeric_limits<double>::infinity());
+/// A real key that must be strictly positive.
+Key positive_key(std::string path, std::string unit, std::string help, std::optional<double> def);
 Key int_key(std::string path, std::string help, std::optional<long long> def,
             double min = -std::numeric_limits<double>::infinity(),
             double max = std::numeric_limits<double>::infinity());

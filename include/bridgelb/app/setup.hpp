@@ -1,0 +1,26 @@
+#pragma once
+// From a case to the numbers every mode needs: the scene, the lattice box and the unit
+// converter. `bridgelb check` prints this; `bridgelb run` builds on it.
+#include <string>
+
+#include "bridgelb/config/case.hpp"
+#include "bridgelb/geometry/scene.hpp"
+#include "bridgelb/units/converter.hpp"
+
+namespace bridgelb::app {
+
+struct LatticeSetup {
+    geometry::Scene scene;
+    units::ConverterInput converter_input;
+    units::Limits limits;
+    int nx = 0, ny = 0, nz = 0;
+    Vec3 origin;  ///< lower corner of cell (0,0,0), m
+};
+
+/// Scene, dx, dims and the converter input from the case (InputError on bad input).
+LatticeSetup lattice_setup(const config::Case& c);
+
+/// Human-readable report of the setup (what `bridgelb check` prints).
+std::string describe(const LatticeSetup& s, const units::Converter& conv);
+
+}  // namespace bridgelb::app

@@ -1,0 +1,58 @@
+#include "bridgelb/app/run.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "bridgelb/app/setup.hpp"
+#include "bridgelb/core/error.hpp"
+
+namespace bridgelb::app {
+namespace {
+
+// Checks that hold for every mode; returns the converter.
+units::Converter checked_converter(const LatticeSetup& s) {
+    units::Converter conv(s.converter_input);
+    conv.check_stability(s.limits);
+    return conv;
+}
+
+std::string prepare_out_dir(const config::Case& c, const std::string& requested) {
+    std::string dir = requested;
+    if (dir.empty()) dir = c.str("output.folder");
+    if (dir.empty()) dir = "out/" + c.str("simulation.name");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const std::string probe = dir + "/.bridgelb-write-test";
+    FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "w");
+    if (!f)
+        throw InputError(fmt::format("output folder '{}' is not writable{}: choose another with --out or output.folder",
+                                     dir, ec ? " (" + ec.message() + ")" : ""));
+    std::fclose(f);
+    std::filesystem::remove(probe, ec);
+    return dir;
+}
+
+}  // namespace
+
+int check_case_file(const std::string& file, const std::vector<std::string>& overrides) {
+    auto c = config::Case::load(file, overrides);
+    auto setup = lattice_setup(c);
+    units::Converter conv(setup.converter_input);
+    std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode")) << describe(setup, conv);
+    conv.check_stability(setup.limits);
+    std::cout << "check: ok\n";
+    return 0;
+}
+
+int run_case_file(const std::string& file, const std::vector<std::string>& overrides, RunOptions opt) {
+    auto c = config::Case::load(file, overrides);
+    const std::string mode = c.str("simulation.mode");
+    auto setup = lattice_setup(c);
+    auto conv = checked_converter(setup);
+    (void)conv;
+    opt.out_dir = prepare_out_dir(c, opt.out_dir);
+    throw InputError(fmt::format("simulation.mode = \"{}\" cannot run in this build yet", mode));
+}
+
+}  // namespace bridgelb::app

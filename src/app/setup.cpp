@@ -1,0 +1,71 @@
+#include "bridgelb/app/setup.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "bridgelb/core/error.hpp"
+
+namespace bridgelb::app {
+
+LatticeSetup lattice_setup(const config::Case& c) {
+    LatticeSetup s;
+    s.scene = geometry::build_scene(c);
+    double dx = c.real("lattice.dx");
+    if (dx <= 0) {
+        const std::string across = c.str("lattice.across");
+        double L = across == "aperture" ? s.scene.aperture : s.scene.pipe_diameter;
+        if (!(L > 0))
+            c.fail("lattice.across", fmt::format("geometry.shape = \"{}\" has no {}: set lattice.dx instead",
+                                                 s.scene.kind, across));
+        dx = L / double(c.integer("lattice.cells_across"));
+    }
+    auto& in = s.converter_input;
+    in.dx = dx;
+    in.density = c.real("fluid.density");
+    in.viscosity = c.real("fluid.viscosity");
+    in.velocity = c.real("fluid.velocity_scale");
+    in.length = s.scene.aperture > 0 ? s.scene.aperture
+                : s.scene.pipe_diameter > 0 ? s.scene.pipe_diameter
+                                            : (s.scene.hi - s.scene.lo).minCoeff();
+    in.target_tau = c.real("lattice.tau");
+    in.target_lattice_velocity = c.real("lattice.u_lattice");
+    if ((in.target_tau > 0) == (in.target_lattice_velocity > 0))
+        c.fail(in.target_tau > 0 ? "lattice.u_lattice" : "lattice.tau",
+               "give exactly one of lattice.tau (dt from a relaxation time) and lattice.u_lattice "
+               "(dt from a lattice velocity); set the other to 0");
+    s.limits.max_mach = c.real("lattice.max_mach");
+    s.limits.tau_min = c.real("lattice.tau_min");
+    s.limits.tau_max = c.real("lattice.tau_max");
+    Vec3 ext = s.scene.hi - s.scene.lo;
+    auto cells = [&](int axis) {
+        double n = ext[axis] / dx;
+        long long r = std::llround(n);
+        if (r < 1) r = 1;
+        if (r > 4096)
+            c.fail("lattice.dx", fmt::format("{} cells along {} is more than 4096: coarsen lattice.dx or crop the domain",
+                                             r, "xyz"[axis]));
+        return int(r);
+    };
+    s.nx = cells(0), s.ny = cells(1), s.nz = cells(2);
+    // Centre the lattice on the requested box when the extent is not a whole number of cells.
+    s.origin = (s.scene.lo + s.scene.hi) / 2 - Vec3(s.nx, s.ny, s.nz) * dx / 2;
+    const double total = double(s.nx) * s.ny * s.nz;
+    if (total > 4e8)
+        c.fail("lattice.dx", fmt::format("{:.3g} cells will not fit in memory: coarsen lattice.dx or crop the domain", total));
+    return s;
+}
+
+std::string describe(const LatticeSetup& s, const units::Converter& conv) {
+    std::string out = fmt::format("geometry: {} in box [{:.4g}, {:.4g}, {:.4g}] – [{:.4g}, {:.4g}, {:.4g}] m\n",
+                                  s.scene.kind, s.scene.lo.x(), s.scene.lo.y(), s.scene.lo.z(),
+                                  s.scene.hi.x(), s.scene.hi.y(), s.scene.hi.z());
+    out += fmt::format("lattice: {} × {} × {} = {:.4g} cells\n", s.nx, s.ny, s.nz, double(s.nx) * s.ny * s.nz);
+    out += conv.summary();
+    if (s.scene.aperture > 0)
+        out += fmt::format("  cells across the aperture: {:.3g}\n", s.scene.aperture / conv.dx());
+    if (s.scene.pipe_diameter > 0)
+        out += fmt::format("  cells across the pipe: {:.3g}\n", s.scene.pipe_diameter / conv.dx());
+    return out;
+}
+
+}  // namespace bridgelb::app

@@ -59,7 +59,9 @@ void add_core_keys(Schema& s) {
                    3.0 / 16.0, 0.0, 10.0));
     s.add(string_key("lattice.walls", "wall scheme for curved walls", "bouzidi", {"halfway", "bouzidi"}));
 
-    s.add(positive_key("fluid.density", "kg/m³", "fluid density (Lee et al. 2022: 2000)", 1000.0));
+    Key rho = positive_key("fluid.density", "kg/m³", "fluid density (Lee et al. 2022: 2000)", std::nullopt);
+    rho.required = true;
+    s.add(rho);
     s.add(positive_key("fluid.viscosity", "Pa·s", "dynamic viscosity (Newtonian; reference value for τ otherwise)", 1e-3));
     s.add(positive_key("fluid.velocity_scale", "m/s", "characteristic velocity U for dt, Ma and Re", 0.01));
     s.add(vec3_key("fluid.body_force", "N/m³", "uniform body-force density driving the flow (besides gravity)",

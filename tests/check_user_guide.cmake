@@ -1,0 +1,18 @@
+# docs/user-guide.md holds, between the markers below, exactly what `bridgelb schema` prints.
+# Regenerate with tools/gen_user_guide.sh.
+execute_process(COMMAND ${BRIDGELB} schema OUTPUT_VARIABLE tables RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bridgelb schema failed")
+endif()
+file(READ ${GUIDE} guide)
+string(FIND "${guide}" "<!-- keys:begin -->\n" b)
+string(FIND "${guide}" "<!-- keys:end -->" e)
+if(b EQUAL -1 OR e EQUAL -1)
+  message(FATAL_ERROR "${GUIDE}: key markers missing")
+endif()
+math(EXPR b "${b} + 20")
+math(EXPR len "${e} - ${b}")
+string(SUBSTRING "${guide}" ${b} ${len} committed)
+if(NOT committed STREQUAL tables)
+  message(FATAL_ERROR "docs/user-guide.md is out of step with the schema: run tools/gen_user_guide.sh and commit")
+endif()

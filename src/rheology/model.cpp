@@ -1,6 +1,8 @@
 #include "bridgelb/rheology/model.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bridgelb/config/case.hpp"
 #include "bridgelb/core/error.hpp"

@@ -36,6 +36,31 @@ struct FaceCondition {
     /// (a + na·b) with (a, b) the face's tangential coordinates in (x, y, z) order:
     /// x faces (y, z), y faces (x, z), z faces (x, y). Length 3·na·nb.
     std::vector<double> profile;
+
+    static FaceCondition periodic() { return {}; }
+    static FaceCondition wall() {
+        FaceCondition c;
+        c.type = FaceType::wall;
+        return c;
+    }
+    static FaceCondition pressure(double rho) {
+        FaceCondition c;
+        c.type = FaceType::pressure;
+        c.rho = rho;
+        return c;
+    }
+    static FaceCondition velocity(const std::array<double, 3>& u) {
+        FaceCondition c;
+        c.type = FaceType::velocity;
+        c.u = u;
+        return c;
+    }
+    static FaceCondition velocity_profile(std::vector<double> profile) {
+        FaceCondition c;
+        c.type = FaceType::velocity;
+        c.profile = std::move(profile);
+        return c;
+    }
 };
 
 /// Wall distance for interpolated bounce-back: fluid cell (x, y, z), lattice direction `dir`

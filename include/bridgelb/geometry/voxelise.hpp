@@ -1,0 +1,29 @@
+#pragma once
+// Voxelisation of a signed-distance shape onto the lattice: cell flags (sdf < 0 at the cell
+// centre = fluid) and, for every link from a fluid cell into a solid cell, the wall fraction
+// q ∈ (0, 1] along that link, found by bisection of the sdf — the input of the interpolated
+// bounce-back of Bouzidi, Firdaouss & Lallemand (2001). Cell centres: origin + (i + ½) dx.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "bridgelb/geometry/sdf.hpp"
+#include "bridgelb/lbm/boundary.hpp"
+#include "bridgelb/lbm/grid.hpp"
+
+namespace bridgelb::geometry {
+
+struct Voxels {
+    int nx = 0, ny = 0, nz = 0;
+    std::vector<std::uint8_t> flags;     ///< nx·ny·nz, x fastest; lbm::kFluid or lbm::kSolid
+    std::vector<lbm::WallLink> links;    ///< every fluid→solid link inside the box
+    std::int64_t fluid_cells = 0;
+};
+
+/// Throws bridgelb::InputError when no cell centre lies inside the shape (no fluid cell).
+/// Links that leave the box are not listed: the box faces carry their own conditions.
+/// `bisection_steps` halvings of the link give q to within 2^-steps of the link length.
+Voxels voxelise(const Shape& fluid, const Vec3& origin, double dx, int nx, int ny, int nz,
+                int bisection_steps = 40);
+
+}  // namespace bridgelb::geometry

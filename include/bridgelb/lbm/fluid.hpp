@@ -1,0 +1,194 @@
+#pragma once
+// lbm::Fluid — the D3Q19 lattice-Boltzmann fluid, in lattice units (dx = dt = 1, c_s² = 1/3).
+// Theory and references: docs/theory/fluid.md. Everything here is plain lattice data; the
+// SI⇄lattice conversion, the case file and all I/O live outside.
+//
+// Use (the runner's view):
+//   lbm::Fluid<> fl(nx, ny, nz);                     // interior cells; ghosts are added
+//   fl.set_viscosity(nu);                            // lattice ν, τ = 3ν + ½
+//   fl.set_collision(lbm::CollisionKind::trt, 3.0/16);
+//   fl.set_body_force({gx, gy, gz});                 // force density (uniform)
+//   fl.set_face(lbm::x_lo, lbm::FaceCondition::pressure(1.001)); // each face its own
+//   fl.set_face(lbm::x_hi, lbm::FaceCondition::pressure(0.999)); // condition (default
+//   fl.set_face(lbm::y_lo, lbm::FaceCondition::wall());           // periodic; the two faces of
+//   ...                                                         // a periodic axis go together)
+//   auto vox = geometry::voxelise(shape, origin, dx, nx, ny, nz);
+//   fl.set_flags(vox.flags);                         // nx·ny·nz, x fastest, 0 fluid, 1 solid
+//   fl.set_wall_links(vox.links);                    // Bouzidi q; other solid links: halfway BB
+//   fl.initialise(1.0, {0, 0, 0});                   // or initialise(fn) per cell
+//   for (...) {
+//       // coupling: fl.enable_force_field(); auto F = fl.force_field();  (3 per cell)
+//       fl.step();                                   // Newtonian, or fl.step(policy) for a
+//                                                    // local-viscosity policy (viscosity.hpp)
+//       if (auto h = fl.check_health(); !h.ok) throw RunError(...h.cell, h.value, h.what)
+//   }
+//   fl.fill_velocity(span) / fill_density / fill_flags / fill_viscosity / fill_shear_rate
+//
+// Geometry, faces, flags and wall links may be changed at any time; the link tables are rebuilt
+// at the next step. Macroscopic fields (density, velocity, fluxes) are those of the last
+// collision, with the half-force-corrected velocity u = (Σ cᵢ fᵢ + F/2)/ρ (Guo et al. 2002).
+// Arrays the API takes or fills are over interior cells, x fastest: i = x + nx (y + ny z).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bridgelb/lbm/boundary.hpp"
+#include "bridgelb/lbm/collision.hpp"
+#include "bridgelb/lbm/d3q19.hpp"
+#include "bridgelb/lbm/grid.hpp"
+#include "bridgelb/lbm/viscosity.hpp"
+
+namespace bridgelb::lbm {
+
+/// Result of check_health(): the first bad cell found (independent of the step number, which
+/// the caller adds to its message).
+struct Health {
+    bool ok = true;
+    std::array<int, 3> cell{-1, -1, -1};
+    double value = 0;   ///< the offending |u| or density (NaN when not finite)
+    std::string what;   ///< "non-finite density", "non-finite velocity", "|u| above limit"
+};
+
+struct MaxSpeed {
+    double value = 0;
+    std::array<int, 3> cell{-1, -1, -1};
+};
+
+template <class Real = double>
+class Fluid {
+public:
+    using real_type = Real;
+
+    Fluid(int nx, int ny, int nz);
+
+    const Grid& grid() const { return g_; }
+    int nx() const { return g_.nx; }
+    int ny() const { return g_.ny; }
+    int nz() const { return g_.nz; }
+
+    // ---- model --------------------------------------------------------------------------
+    /// Lattice kinematic viscosity of the Newtonian path (τ = 3ν + ½). Also the starting ν of
+    /// every cell for local policies (see reset_local_viscosity).
+    void set_viscosity(double nu);
+    double viscosity() const { return nu_; }
+    void set_collision(CollisionKind kind, double magic = 3.0 / 16.0);
+    CollisionKind collision() const { return kind_; }
+    double magic() const { return magic_; }
+    /// Uniform force density (lattice units), added to the per-cell field when enabled.
+    void set_body_force(const std::array<double, 3>& f) { body_ = f; }
+    const std::array<double, 3>& body_force() const { return body_; }
+    /// Per-cell force density, 3 doubles per interior cell (Fx, Fy, Fz), zero-filled when
+    /// enabled. The coupling code writes it before each step.
+    void enable_force_field();
+    void disable_force_field();
+    bool has_force_field() const { return !field_.empty(); }
+    std::span<double> force_field() { return field_; }
+
+    // ---- geometry and boundaries --------------------------------------------------------
+    void set_face(Face f, const FaceCondition& c);
+    const FaceCondition& face(Face f) const { return faces_[f]; }
+    /// nx·ny·nz flags, kFluid or kSolid.
+    void set_flags(std::span<const std::uint8_t> flags);
+    void set_solid(int x, int y, int z, bool solid = true);
+    bool is_fluid(int x, int y, int z) const { return flag_[g_.linear(x, y, z)] == kFluid; }
+    /// Interpolated bounce-back distances; replaces earlier ones. Links not listed use halfway
+    /// bounce-back.
+    void set_wall_links(std::span<const WallLink> links);
+    std::int64_t fluid_cells() const;
+
+    // ---- state --------------------------------------------------------------------------
+    /// Equilibrium at (ρ, u) everywhere (u is the physical, half-force-corrected velocity).
+    void initialise(double rho, const std::array<double, 3>& u);
+    /// Equilibrium at per-cell (ρ, u) from fn(x, y, z, rho, u).
+    void initialise(const std::function<void(int, int, int, double&, std::array<double, 3>&)>& fn);
+    /// Local policies: set every cell's stored ν (and ω) to nu, γ̇ to 0.
+    void reset_local_viscosity(double nu);
+
+    /// One time step: boundary sweeps, then the fused pull stream–collide. Newtonian.
+    StepStats step() { return step(Newtonian{}); }
+    /// One time step with a viscosity policy (viscosity.hpp). Defined in stream_collide.hpp.
+    template <class Visc>
+    StepStats step(const Visc& visc);
+    long long steps_taken() const { return steps_; }
+
+    // ---- diagnostics (lattice units) ----------------------------------------------------
+    double total_mass() const;
+    std::array<double, 3> total_momentum() const;  ///< Σ ρu over fluid cells
+    MaxSpeed max_speed() const;
+    /// First non-finite density/velocity, else the first cell with |u| > u_limit.
+    Health check_health(double u_limit = 0.3) const;
+    /// Volumetric flux Σ u_axis through the interior plane `axis` = `index` (cells·lattice
+    /// speed = dx³/dt), fluid cells only.
+    double volume_flux(int axis, int index) const;
+    /// Mass flux Σ ρ u_axis through that plane.
+    double mass_flux(int axis, int index) const;
+    double density(int x, int y, int z) const;
+    std::array<double, 3> velocity(int x, int y, int z) const;
+    /// Contiguous interior arrays (x fastest). Solid cells: ρ = 1, u = 0, ν = γ̇ = 0.
+    void fill_density(std::span<double> out) const;           ///< nx·ny·nz
+    void fill_velocity(std::span<double> out) const;          ///< 3·nx·ny·nz (ux, uy, uz)
+    void fill_flags(std::span<std::uint8_t> out) const;       ///< nx·ny·nz
+    void fill_viscosity(std::span<double> out) const;         ///< local ν (Newtonian: ν)
+    void fill_shear_rate(std::span<double> out) const;        ///< local γ̇ (Newtonian: 0)
+    /// Raw post-collision populations of a cell (tests, checkpoints).
+    double population(int q, int x, int y, int z) const { return src_[q * g_.cells + g_.index(x, y, z)]; }
+
+private:
+    struct Run {  // a contiguous x-run of fluid cells
+        std::int64_t idx;  // padded index of its first cell
+        std::int64_t lin;  // interior linear index of its first cell
+        int len;
+    };
+    struct Link {  // dst = ca·src[a] + cb·src[b], all slot = q·cells + index
+        std::int64_t dst, a, b;
+        double ca, cb;
+    };
+    struct FaceCell {
+        std::int64_t ghost, inner;  // padded indices
+        std::int64_t prof;          // index into the face profile (cells), or −1
+    };
+
+    void finalise();
+    void apply_boundaries();
+    void allocate();
+    double force_at(std::int64_t lin, int comp) const {
+        return body_[comp] + (field_.empty() ? 0.0 : field_[3 * lin + comp]);
+    }
+    void moments(std::int64_t idx, std::int64_t lin, double& rho, double u[3]) const;
+    template <class Visc, bool kField>
+    StepStats kernel(const Visc& visc);
+
+    Grid g_;
+    struct Deleter {
+        void operator()(Real* p) const;
+    };
+    std::unique_ptr<Real[], Deleter> buf_a_, buf_b_;
+    Real* src_ = nullptr;  // post-collision populations of the last step
+    Real* dst_ = nullptr;
+    std::vector<std::uint8_t> flag_;   // interior, linear
+    std::vector<double> field_;        // 3 per interior cell, or empty
+    std::vector<double> omega_cell_, nu_cell_, shear_cell_;  // interior, local policies only
+    std::vector<Run> runs_;
+    std::vector<std::int64_t> run_cells_prefix_;  // cells before run r
+    std::vector<Link> links_;
+    std::array<std::vector<FaceCell>, 6> face_cells_;
+    std::array<FaceCondition, 6> faces_;
+    std::vector<WallLink> wall_links_;
+    double nu_ = 1.0 / 6.0;
+    CollisionKind kind_ = CollisionKind::trt;
+    double magic_ = 3.0 / 16.0;
+    std::array<double, 3> body_{0.0, 0.0, 0.0};
+    bool dirty_ = true;
+    long long steps_ = 0;
+};
+
+extern template class Fluid<double>;
+extern template class Fluid<float>;
+
+}  // namespace bridgelb::lbm
+
+#include "bridgelb/lbm/stream_collide.hpp"

@@ -1,0 +1,555 @@
+// lbm::Fluid: set-up, link tables, boundary sweeps and diagnostics. The stream–collide kernel
+// itself is a template in include/bridgelb/lbm/stream_collide.hpp.
+#include "bridgelb/lbm/fluid.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <unordered_map>
+
+#include "bridgelb/core/error.hpp"
+
+namespace bridgelb::lbm {
+using namespace d3q19;
+
+template <class Real>
+void Fluid<Real>::Deleter::operator()(Real* p) const {
+    ::operator delete[](p, std::align_val_t(64));
+}
+
+template <class Real>
+Fluid<Real>::Fluid(int nx, int ny, int nz) : g_(nx, ny, nz) {
+    if (nx < 1 || ny < 1 || nz < 1)
+        throw InputError("lattice size must be at least 1 cell on each axis (got " +
+                         std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) + ")");
+    flag_.assign(std::size_t(g_.interior_cells()), kFluid);
+    allocate();
+    initialise(1.0, {0.0, 0.0, 0.0});
+}
+
+template <class Real>
+void Fluid<Real>::allocate() {
+    const std::size_t n = std::size_t(Q) * std::size_t(g_.cells);
+    buf_a_.reset(static_cast<Real*>(::operator new[](n * sizeof(Real), std::align_val_t(64))));
+    buf_b_.reset(static_cast<Real*>(::operator new[](n * sizeof(Real), std::align_val_t(64))));
+    src_ = buf_a_.get();
+    dst_ = buf_b_.get();
+    // First touch by z-planes with the static schedule the kernel's balanced partition
+    // reproduces for a box full of fluid, so pages land near the thread that uses them.
+    const std::int64_t plane = g_.sx * g_.sy, C = g_.cells;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t z = 0; z < g_.sz; ++z) {
+        const std::int64_t b = (z == 0 ? 0 : g_.lead + z * plane);
+        const std::int64_t e = (z == g_.sz - 1 ? C : g_.lead + (z + 1) * plane);
+        for (int q = 0; q < Q; ++q)
+            for (std::int64_t i = b; i < e; ++i) src_[q * C + i] = dst_[q * C + i] = Real(0);
+    }
+}
+
+template <class Real>
+void Fluid<Real>::set_viscosity(double nu) {
+    if (!(nu > 0) || !std::isfinite(nu))
+        throw InputError("lattice viscosity must be positive and finite (got " + std::to_string(nu) + ")");
+    nu_ = nu;
+}
+
+template <class Real>
+void Fluid<Real>::set_collision(CollisionKind kind, double magic) {
+    if (!(magic > 0)) throw InputError("TRT magic parameter must be positive");
+    kind_ = kind;
+    magic_ = magic;
+}
+
+template <class Real>
+void Fluid<Real>::enable_force_field() {
+    if (field_.empty()) field_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
+}
+template <class Real>
+void Fluid<Real>::disable_force_field() {
+    field_.clear();
+    field_.shrink_to_fit();
+}
+
+template <class Real>
+void Fluid<Real>::set_face(Face f, const FaceCondition& c) {
+    faces_[f] = c;
+    dirty_ = true;
+}
+
+template <class Real>
+void Fluid<Real>::set_flags(std::span<const std::uint8_t> flags) {
+    if (std::int64_t(flags.size()) != g_.interior_cells())
+        throw InputError("set_flags: expected " + std::to_string(g_.interior_cells()) + " flags, got " +
+                         std::to_string(flags.size()));
+    for (std::size_t i = 0; i < flags.size(); ++i) flag_[i] = flags[i] == kFluid ? kFluid : kSolid;
+    dirty_ = true;
+}
+
+template <class Real>
+void Fluid<Real>::set_solid(int x, int y, int z, bool solid) {
+    flag_[g_.linear(x, y, z)] = solid ? kSolid : kFluid;
+    dirty_ = true;
+}
+
+template <class Real>
+void Fluid<Real>::set_wall_links(std::span<const WallLink> links) {
+    wall_links_.assign(links.begin(), links.end());
+    dirty_ = true;
+}
+
+template <class Real>
+std::int64_t Fluid<Real>::fluid_cells() const {
+    std::int64_t n = 0;
+    for (auto f : flag_) n += f == kFluid;
+    return n;
+}
+
+namespace {
+// Equilibrium (second order in u) of direction q.
+inline double feq(int q, double rho, const double u[3]) {
+    const double cu = cx[q] * u[0] + cy[q] * u[1] + cz[q] * u[2];
+    const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    return w[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
+}
+}  // namespace
+
+template <class Real>
+void Fluid<Real>::initialise(double rho, const std::array<double, 3>& u) {
+    initialise([&](int, int, int, double& r, std::array<double, 3>& v) { r = rho, v = u; });
+}
+
+template <class Real>
+void Fluid<Real>::initialise(
+    const std::function<void(int, int, int, double&, std::array<double, 3>&)>& fn) {
+    const std::int64_t C = g_.cells;
+    // The buffer holds post-collision values, whose momentum is ρu + F/2 (Guo forcing).
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                double rho = 1.0;
+                std::array<double, 3> u{0, 0, 0};
+                fn(x, y, z, rho, u);
+                const std::int64_t l = g_.linear(x, y, z), i = g_.index(x, y, z);
+                double v[3];
+                for (int a = 0; a < 3; ++a) v[a] = u[a] + 0.5 * force_at(l, a) / rho;
+                for (int q = 0; q < Q; ++q) src_[q * C + i] = dst_[q * C + i] = Real(feq(q, rho, v));
+            }
+    if (!omega_cell_.empty()) reset_local_viscosity(nu_);
+    steps_ = 0;
+}
+
+template <class Real>
+void Fluid<Real>::reset_local_viscosity(double nu) {
+    const std::size_t n = std::size_t(g_.interior_cells());
+    omega_cell_.assign(n, 1.0 / tau_from_nu(nu));
+    nu_cell_.assign(n, nu);
+    shear_cell_.assign(n, 0.0);
+}
+
+// ---- link tables ---------------------------------------------------------------------------
+
+template <class Real>
+void Fluid<Real>::finalise() {
+    const std::int64_t C = g_.cells;
+    const int n[3] = {g_.nx, g_.ny, g_.nz};
+    static const char* axis_name[3] = {"x", "y", "z"};
+    bool periodic[3];
+    for (int a = 0; a < 3; ++a) {
+        const bool lo = faces_[2 * a].type == FaceType::periodic;
+        const bool hi = faces_[2 * a + 1].type == FaceType::periodic;
+        if (lo != hi)
+            throw InputError(std::string("faces ") + axis_name[a] + "_lo and " + axis_name[a] +
+                             "_hi: a periodic face needs a periodic opposite face");
+        periodic[a] = lo;
+    }
+    for (int f = 0; f < 6; ++f) {
+        const auto& fc = faces_[f];
+        if (fc.type == FaceType::velocity && !fc.profile.empty()) {
+            const int a = f / 2;
+            const std::int64_t na = n[a == 0 ? 1 : 0], nb = n[a == 2 ? 1 : 2];
+            if (std::int64_t(fc.profile.size()) != 3 * na * nb)
+                throw InputError("velocity profile of face " + std::to_string(f) + ": expected " +
+                                 std::to_string(3 * na * nb) + " values, got " +
+                                 std::to_string(fc.profile.size()));
+        }
+        if (fc.type == FaceType::pressure && !(fc.rho > 0))
+            throw InputError("pressure face " + std::to_string(f) + ": density must be positive");
+    }
+
+    // Runs of fluid cells along x.
+    runs_.clear();
+    run_cells_prefix_.assign(1, 0);
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx;) {
+                if (flag_[g_.linear(x, y, z)] != kFluid) {
+                    ++x;
+                    continue;
+                }
+                int e = x;
+                while (e < g_.nx && flag_[g_.linear(e, y, z)] == kFluid) ++e;
+                runs_.push_back({g_.index(x, y, z), g_.linear(x, y, z), e - x});
+                run_cells_prefix_.push_back(run_cells_prefix_.back() + (e - x));
+                x = e;
+            }
+
+    std::unordered_map<std::int64_t, double> qmap;
+    for (const auto& wl : wall_links_) {
+        if (!g_.interior(wl.x, wl.y, wl.z) || wl.dir < 1 || wl.dir >= Q || !(wl.q > 0) || wl.q > 1)
+            throw InputError("wall link out of range (cell, direction or q ∉ (0, 1])");
+        qmap[g_.linear(wl.x, wl.y, wl.z) * Q + wl.dir] = wl.q;
+    }
+
+    auto wrap = [&](int m[3]) {
+        for (int a = 0; a < 3; ++a)
+            if (periodic[a]) m[a] = (m[a] % n[a] + n[a]) % n[a];
+    };
+    auto solid = [&](const int m[3]) { return flag_[g_.linear(m[0], m[1], m[2])] != kFluid; };
+
+    links_.clear();
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                if (flag_[g_.linear(x, y, z)] != kFluid) continue;
+                const std::int64_t xi = g_.index(x, y, z);
+                for (int i = 1; i < Q; ++i) {
+                    const int nn[3] = {x - cx[i], y - cy[i], z - cz[i]};
+                    int m[3] = {nn[0], nn[1], nn[2]};
+                    wrap(m);
+                    const std::int64_t dst = i * C + g_.index(nn[0], nn[1], nn[2]);
+                    const std::int64_t bb_src = opp[i] * C + xi;
+                    auto halfway = [&] { links_.push_back({dst, bb_src, bb_src, 1.0, 0.0}); };
+                    int out = 0, out_axis = -1;
+                    bool wall = false;
+                    for (int a = 0; a < 3; ++a)
+                        if (m[a] < 0 || m[a] >= n[a]) {
+                            ++out, out_axis = a;
+                            wall = wall || faces_[2 * a + (m[a] < 0 ? 0 : 1)].type == FaceType::wall;
+                        }
+                    const bool moved = m[0] != nn[0] || m[1] != nn[1] || m[2] != nn[2];
+                    if (out == 0) {
+                        if (!solid(m)) {
+                            if (moved) links_.push_back({dst, i * C + g_.index(m[0], m[1], m[2]), 0, 1.0, 0.0});
+                            continue;
+                        }
+                        auto it = qmap.find(g_.linear(x, y, z) * Q + opp[i]);
+                        if (it == qmap.end()) {
+                            halfway();
+                            continue;
+                        }
+                        const double q = it->second;
+                        if (q >= 0.5) {
+                            links_.push_back({dst, bb_src, i * C + xi, 1.0 / (2 * q), (2 * q - 1) / (2 * q)});
+                            continue;
+                        }
+                        // q < ½ needs the next fluid node away from the wall, x + c_i.
+                        int p[3] = {x + cx[i], y + cy[i], z + cz[i]};
+                        wrap(p);
+                        if (g_.interior(p[0], p[1], p[2]) && !solid(p)) {
+                            links_.push_back({dst, bb_src, opp[i] * C + g_.index(p[0], p[1], p[2]),
+                                              2 * q, 1 - 2 * q});
+                        } else {
+                            halfway();  // one-cell gap: fall back to halfway bounce-back
+                        }
+                        continue;
+                    }
+                    if (wall || out > 1) {  // wall face, or an edge between two open faces
+                        halfway();
+                        continue;
+                    }
+                    // One open (velocity/pressure) face: the sweep fills its ghost plane when the
+                    // interior cell behind it is fluid.
+                    int b[3] = {m[0], m[1], m[2]};
+                    b[out_axis] = m[out_axis] < 0 ? 0 : n[out_axis] - 1;
+                    if (solid(b)) {
+                        halfway();
+                    } else if (moved) {
+                        links_.push_back({dst, i * C + g_.index(m[0], m[1], m[2]), 0, 1.0, 0.0});
+                    }
+                }
+            }
+    for (auto& l : links_)
+        if (l.cb == 0.0) l.b = l.a;
+
+    for (int f = 0; f < 6; ++f) {
+        face_cells_[f].clear();
+        const auto t = faces_[f].type;
+        if (t != FaceType::velocity && t != FaceType::pressure) continue;
+        const int a = f / 2, ta = a == 0 ? 1 : 0, tb = a == 2 ? 1 : 2;
+        for (int vb = 0; vb < n[tb]; ++vb)
+            for (int va = 0; va < n[ta]; ++va) {
+                int c[3];
+                c[a] = (f % 2 == 0) ? 0 : n[a] - 1;
+                c[ta] = va, c[tb] = vb;
+                if (solid(c)) continue;
+                int gpos[3] = {c[0], c[1], c[2]};
+                gpos[a] = (f % 2 == 0) ? -1 : n[a];
+                face_cells_[f].push_back({g_.index(gpos[0], gpos[1], gpos[2]), g_.index(c[0], c[1], c[2]),
+                                          std::int64_t(va) + std::int64_t(n[ta]) * vb});
+            }
+    }
+    dirty_ = false;
+}
+
+template <class Real>
+void Fluid<Real>::apply_boundaries() {
+    const std::int64_t C = g_.cells;
+    Real* s = src_;
+    const int nxy = g_.nx * g_.ny;
+    for (int f = 0; f < 6; ++f) {
+        const auto& fc = faces_[f];
+        const auto& cells = face_cells_[f];
+        const bool vel = fc.type == FaceType::velocity;
+        const std::int64_t ncells = std::int64_t(cells.size());
+        if (ncells == 0) continue;
+#pragma omp parallel for schedule(static) if (ncells > 2048)
+        for (std::int64_t k = 0; k < ncells; ++k) {
+            const auto& c = cells[k];
+            // Interior linear index of the inner cell, for the force (inverse of index()).
+            const std::int64_t r = c.inner - g_.lead;
+            const int x = int(r % g_.sx) - 1, y = int((r / g_.sx) % g_.sy) - 1, z = int(r / (g_.sx * g_.sy)) - 1;
+            const std::int64_t lin = x + std::int64_t(g_.nx) * y + std::int64_t(nxy) * z;
+            double rho_b, u_b[3];
+            moments(c.inner, lin, rho_b, u_b);
+            double rho_g = rho_b, u_g[3] = {u_b[0], u_b[1], u_b[2]};
+            if (vel) {
+                for (int a = 0; a < 3; ++a)
+                    u_g[a] = fc.profile.empty() ? fc.u[a] : fc.profile[3 * c.prof + a];
+            } else {
+                rho_g = fc.rho;
+            }
+            for (int q = 0; q < Q; ++q)
+                s[q * C + c.ghost] = Real(feq(q, rho_g, u_g) + double(s[q * C + c.inner]) - feq(q, rho_b, u_b));
+        }
+    }
+    const Link* L = links_.data();
+    const std::int64_t nl = std::int64_t(links_.size());
+#pragma omp parallel for schedule(static) if (nl > 16384)
+    for (std::int64_t k = 0; k < nl; ++k)
+        s[L[k].dst] = Real(L[k].ca * double(s[L[k].a]) + L[k].cb * double(s[L[k].b]));
+}
+
+// ---- diagnostics ---------------------------------------------------------------------------
+
+template <class Real>
+void Fluid<Real>::moments(std::int64_t idx, std::int64_t lin, double& rho, double u[3]) const {
+    const std::int64_t C = g_.cells;
+    double r = 0, j[3] = {0, 0, 0};
+    for (int q = 0; q < Q; ++q) {
+        const double f = double(src_[q * C + idx]);
+        r += f;
+        j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+    }
+    rho = r;
+    // Post-collision momentum is ρu + F/2 (Guo forcing), so u = (Σ c f* − F/2)/ρ.
+    for (int a = 0; a < 3; ++a) u[a] = (j[a] - 0.5 * force_at(lin, a)) / r;
+}
+
+template <class Real>
+double Fluid<Real>::density(int x, int y, int z) const {
+    double r, u[3];
+    moments(g_.index(x, y, z), g_.linear(x, y, z), r, u);
+    return r;
+}
+
+template <class Real>
+std::array<double, 3> Fluid<Real>::velocity(int x, int y, int z) const {
+    double r, u[3];
+    moments(g_.index(x, y, z), g_.linear(x, y, z), r, u);
+    return {u[0], u[1], u[2]};
+}
+
+template <class Real>
+double Fluid<Real>::total_mass() const {
+    double m = 0;
+    const std::int64_t nz = g_.nz;
+#pragma omp parallel for reduction(+ : m) schedule(static)
+    for (std::int64_t z = 0; z < nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                if (flag_[g_.linear(x, y, int(z))] != kFluid) continue;
+                const std::int64_t i = g_.index(x, y, int(z));
+                for (int q = 0; q < Q; ++q) m += double(src_[q * g_.cells + i]);
+            }
+    return m;
+}
+
+template <class Real>
+std::array<double, 3> Fluid<Real>::total_momentum() const {
+    double px = 0, py = 0, pz = 0;
+    const std::int64_t nz = g_.nz;
+#pragma omp parallel for reduction(+ : px, py, pz) schedule(static)
+    for (std::int64_t z = 0; z < nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                const std::int64_t l = g_.linear(x, y, int(z));
+                if (flag_[l] != kFluid) continue;
+                double r, u[3];
+                moments(g_.index(x, y, int(z)), l, r, u);
+                px += r * u[0], py += r * u[1], pz += r * u[2];
+            }
+    return {px, py, pz};
+}
+
+template <class Real>
+MaxSpeed Fluid<Real>::max_speed() const {
+    MaxSpeed best;
+    best.value = -1;
+#pragma omp parallel
+    {
+        MaxSpeed mine;
+        mine.value = -1;
+#pragma omp for schedule(static) nowait
+        for (int z = 0; z < g_.nz; ++z)
+            for (int y = 0; y < g_.ny; ++y)
+                for (int x = 0; x < g_.nx; ++x) {
+                    const std::int64_t l = g_.linear(x, y, z);
+                    if (flag_[l] != kFluid) continue;
+                    double r, u[3];
+                    moments(g_.index(x, y, z), l, r, u);
+                    const double s = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+                    if (s > mine.value) mine = {s, {x, y, z}};
+                }
+#pragma omp critical
+        if (mine.value > best.value ||
+            (mine.value == best.value && g_.linear(mine.cell[0], mine.cell[1], mine.cell[2]) <
+                                             g_.linear(best.cell[0], best.cell[1], best.cell[2])))
+            best = mine;
+    }
+    if (best.value < 0) best.value = 0;
+    return best;
+}
+
+template <class Real>
+Health Fluid<Real>::check_health(double u_limit) const {
+    // The first bad cell in x-fastest order, so the answer does not depend on threading.
+    std::int64_t first_nan = std::numeric_limits<std::int64_t>::max();
+    std::int64_t first_fast = first_nan;
+#pragma omp parallel for reduction(min : first_nan, first_fast) schedule(static)
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                const std::int64_t l = g_.linear(x, y, z);
+                if (flag_[l] != kFluid) continue;
+                double r, u[3];
+                moments(g_.index(x, y, z), l, r, u);
+                const double s2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+                if (!std::isfinite(r) || !std::isfinite(s2)) first_nan = std::min(first_nan, l);
+                else if (s2 > u_limit * u_limit) first_fast = std::min(first_fast, l);
+            }
+    Health h;
+    const std::int64_t bad = first_nan != std::numeric_limits<std::int64_t>::max() ? first_nan : first_fast;
+    if (bad == std::numeric_limits<std::int64_t>::max()) return h;
+    h.ok = false;
+    const int x = int(bad % g_.nx), y = int((bad / g_.nx) % g_.ny), z = int(bad / (std::int64_t(g_.nx) * g_.ny));
+    h.cell = {x, y, z};
+    double r, u[3];
+    moments(g_.index(x, y, z), bad, r, u);
+    if (!std::isfinite(r)) {
+        h.what = "non-finite density";
+        h.value = r;
+    } else {
+        const double s = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        h.value = s;
+        h.what = std::isfinite(s) ? "|u| above limit " + std::to_string(u_limit) : "non-finite velocity";
+    }
+    return h;
+}
+
+template <class Real>
+double Fluid<Real>::volume_flux(int axis, int index) const {
+    const int n[3] = {g_.nx, g_.ny, g_.nz};
+    if (axis < 0 || axis > 2 || index < 0 || index >= n[axis]) throw InputError("volume_flux: plane out of range");
+    const int ta = axis == 0 ? 1 : 0, tb = axis == 2 ? 1 : 2;
+    double sum = 0;
+    for (int b = 0; b < n[tb]; ++b)
+        for (int a = 0; a < n[ta]; ++a) {
+            int c[3];
+            c[axis] = index, c[ta] = a, c[tb] = b;
+            const std::int64_t l = g_.linear(c[0], c[1], c[2]);
+            if (flag_[l] != kFluid) continue;
+            double r, u[3];
+            moments(g_.index(c[0], c[1], c[2]), l, r, u);
+            sum += u[axis];
+        }
+    return sum;
+}
+
+template <class Real>
+double Fluid<Real>::mass_flux(int axis, int index) const {
+    const int n[3] = {g_.nx, g_.ny, g_.nz};
+    if (axis < 0 || axis > 2 || index < 0 || index >= n[axis]) throw InputError("mass_flux: plane out of range");
+    const int ta = axis == 0 ? 1 : 0, tb = axis == 2 ? 1 : 2;
+    double sum = 0;
+    for (int b = 0; b < n[tb]; ++b)
+        for (int a = 0; a < n[ta]; ++a) {
+            int c[3];
+            c[axis] = index, c[ta] = a, c[tb] = b;
+            const std::int64_t l = g_.linear(c[0], c[1], c[2]);
+            if (flag_[l] != kFluid) continue;
+            double r, u[3];
+            moments(g_.index(c[0], c[1], c[2]), l, r, u);
+            sum += r * u[axis];
+        }
+    return sum;
+}
+
+template <class Real>
+void Fluid<Real>::fill_density(std::span<double> out) const {
+    if (std::int64_t(out.size()) < g_.interior_cells()) throw InputError("fill_density: span too small");
+#pragma omp parallel for schedule(static)
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                const std::int64_t l = g_.linear(x, y, z);
+                if (flag_[l] != kFluid) {
+                    out[l] = 1.0;
+                    continue;
+                }
+                double r, u[3];
+                moments(g_.index(x, y, z), l, r, u);
+                out[l] = r;
+            }
+}
+
+template <class Real>
+void Fluid<Real>::fill_velocity(std::span<double> out) const {
+    if (std::int64_t(out.size()) < 3 * g_.interior_cells()) throw InputError("fill_velocity: span too small");
+#pragma omp parallel for schedule(static)
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                const std::int64_t l = g_.linear(x, y, z);
+                double r, u[3] = {0, 0, 0};
+                if (flag_[l] == kFluid) moments(g_.index(x, y, z), l, r, u);
+                for (int a = 0; a < 3; ++a) out[3 * l + a] = u[a];
+            }
+}
+
+template <class Real>
+void Fluid<Real>::fill_flags(std::span<std::uint8_t> out) const {
+    if (std::int64_t(out.size()) < g_.interior_cells()) throw InputError("fill_flags: span too small");
+    std::copy(flag_.begin(), flag_.end(), out.begin());
+}
+
+template <class Real>
+void Fluid<Real>::fill_viscosity(std::span<double> out) const {
+    if (std::int64_t(out.size()) < g_.interior_cells()) throw InputError("fill_viscosity: span too small");
+    for (std::int64_t l = 0; l < g_.interior_cells(); ++l)
+        out[l] = flag_[l] != kFluid ? 0.0 : (nu_cell_.empty() ? nu_ : nu_cell_[l]);
+}
+
+template <class Real>
+void Fluid<Real>::fill_shear_rate(std::span<double> out) const {
+    if (std::int64_t(out.size()) < g_.interior_cells()) throw InputError("fill_shear_rate: span too small");
+    for (std::int64_t l = 0; l < g_.interior_cells(); ++l)
+        out[l] = (flag_[l] != kFluid || shear_cell_.empty()) ? 0.0 : shear_cell_[l];
+}
+
+template class Fluid<double>;
+template class Fluid<float>;
+
+}  // namespace bridgelb::lbm

@@ -1,0 +1,3 @@
+# DEM validation cases (issue 4): `bridgelb validate NAME --json`.
+bridgelb_add_validation(dem-restitution-hooke TIMEOUT 60)
+bridgelb_add_validation(dem-restitution-hertz TIMEOUT 60)

@@ -1,0 +1,153 @@
+#pragma once
+// The DEM system: particles (structure of arrays), species, walls from signed-distance shapes,
+// a Verlet-skin pair list, and velocity-Verlet integration of translation and rotation.
+//
+// Forces are computed race-free and deterministically: one pass over the pair list (each pair
+// once, in parallel) stores the pair's force and torques; a second pass over the particles
+// gathers them in a fixed order (plus the wall contacts, gravity and external loads). The sum
+// order never depends on the thread count, so results are bitwise identical for any number
+// of threads.
+//
+// Fluid coupling: external_force()/external_torque() are held fixed during advance(n, dt).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bridgelb/core/vec3.hpp"
+#include "bridgelb/dem/contact.hpp"
+#include "bridgelb/dem/laws.hpp"
+#include "bridgelb/dem/species.hpp"
+#include "bridgelb/geometry/sdf.hpp"
+
+namespace bridgelb::dem {
+
+struct Params {
+    Vec3 gravity = Vec3(0, 0, -9.81);  ///< m/s²
+    double skin = -1;       ///< Verlet skin (m); < 0 → 0.25 × the smallest diameter
+    bool dt_override = false;  ///< accept dt > 0.2 t_R (the check is then only reported)
+    double v_char = 1.0;    ///< impact speed for the reported Hertz contact time (m/s)
+};
+
+/// Particle arrays (SI). Index order is insertion order; ids are unique and stable.
+struct Particles {
+    std::vector<Vec3> x, v, w;       ///< position, velocity, angular velocity
+    std::vector<Vec3> f, t;          ///< total force and torque of the last evaluation
+    std::vector<Vec3> fext, text;    ///< external (fluid) force and torque, held fixed
+    std::vector<double> r, m, inv_m, inv_i;
+    std::vector<double> r_prog;      ///< programmed (initial) radius, for expansion
+    std::vector<double> temperature; ///< local temperature (K) set by a coupling; NaN = none
+    std::vector<double> t_active;    ///< activation time (s); NaN until activated
+    std::vector<int> species;
+    std::vector<std::int64_t> id;
+    std::vector<std::uint8_t> active;  ///< expansion activated (1 for non-expandable species)
+    std::vector<std::uint8_t> fixed;   ///< 1: not integrated (a static particle)
+    std::vector<int> coordination;     ///< touching contacts (pairs + walls) at last evaluation
+    std::size_t size() const { return x.size(); }
+};
+
+/// One contact for output and diagnostics.
+struct ContactInfo {
+    int i;       ///< particle
+    int j;       ///< other particle, or −1 − wall index
+    Vec3 xi, xj; ///< particle centre and the other centre / wall contact point
+    double fn;   ///< normal force magnitude incl. cohesion (N), > 0 repulsive
+};
+
+/// Result of the time-step check.
+struct TimeStepReport {
+    double rayleigh = 0;   ///< t_R of the critical species/radius (s)
+    double hertz = 0;      ///< Hertz contact time at Params::v_char (s)
+    double limit = 0;      ///< 0.2 t_R
+    std::string critical;  ///< which species/radius sets t_R
+};
+
+class System {
+public:
+    explicit System(Params p = {});
+    ~System();
+    System(const System&) = delete;
+    System& operator=(const System&) = delete;
+
+    // ---- set-up -----------------------------------------------------------------------
+    int add_species(const Species& s);
+    int species_index(const std::string& name) const;  ///< −1 if unknown
+    const std::vector<Species>& species() const { return species_; }
+    void set_wall_material(const WallMaterial& w) { wall_ = w, dirty_coeffs_ = true; }
+    /// Laws and values for one species pair; unset pairs use default_pair().
+    void set_pair(int a, int b, const PairSpec& s);
+    void set_wall_pair(int a, const PairSpec& s);
+    PairSpec& default_pair() { return default_pair_; }
+    /// A wall: the region where shape->sdf ≥ 0 (the shape is the open, fluid side). Returns
+    /// its index. `velocity` moves the wall surface tangentially (its shape does not move).
+    int add_wall(geometry::ShapePtr shape, const Vec3& velocity = Vec3::Zero());
+    std::size_t wall_count() const { return walls_.size(); }
+    std::size_t add_particle(const Vec3& x, double radius, int species, const Vec3& v = Vec3::Zero(),
+                             const Vec3& w = Vec3::Zero());
+    /// Removes the particles for which `drop(i)` is true (e.g. those leaving an outlet).
+    std::size_t remove_particles(const std::function<bool(std::size_t)>& drop);
+
+    // ---- running ----------------------------------------------------------------------
+    /// n velocity-Verlet steps of dt; external loads held fixed. Checks dt on first use.
+    void advance(int n, double dt);
+    /// Throws InputError when dt > 0.2 t_R (unless Params::dt_override), with the limit.
+    TimeStepReport check_time_step(double dt) const;
+    TimeStepReport time_step_report() const;
+    double time() const { return time_; }
+    void set_time(double t) { time_ = t; }
+    std::int64_t steps() const { return steps_; }
+    Params& params() { return params_; }
+    const Params& params() const { return params_; }
+
+    // ---- state and hooks ---------------------------------------------------------------
+    Particles& particles() { return p_; }
+    const Particles& particles() const { return p_; }
+    std::vector<Vec3>& external_force() { return p_.fext; }
+    std::vector<Vec3>& external_torque() { return p_.text; }
+    std::vector<double>& temperature() { return p_.temperature; }
+    /// Recomputes forces for the current state (e.g. after moving particles by hand).
+    void compute_forces();
+
+    // ---- diagnostics -------------------------------------------------------------------
+    double kinetic_energy() const;       ///< translational + rotational (J)
+    double gravity_energy() const;       ///< −Σ m g·x (J)
+    double elastic_energy() const;       ///< normal springs of touching contacts (J)
+    std::size_t pair_contacts() const;   ///< touching particle pairs
+    std::size_t wall_contacts() const;   ///< touching particle–wall contacts
+    double mean_coordination() const;
+    std::size_t neighbour_builds() const { return builds_; }
+    std::vector<ContactInfo> contacts() const;
+    /// Coefficients used for species a with b (b = −1: the wall).
+    PairCoeffs coeffs(int a, int b);
+    LawSet laws(int a, int b);
+
+    struct Impl;
+
+private:
+    void prepare(double dt);
+    void update_expansion();
+    void rebuild();
+    void forces(double dt, bool kick);
+
+    Params params_;
+    std::vector<Species> species_;
+    WallMaterial wall_;
+    PairSpec default_pair_;
+    std::vector<std::pair<std::pair<int, int>, PairSpec>> pair_specs_;  ///< (a,b), b=−1 wall
+    struct Wall {
+        geometry::ShapePtr shape;
+        Vec3 velocity;
+    };
+    std::vector<Wall> walls_;
+    Particles p_;
+    double time_ = 0;
+    std::int64_t steps_ = 0;
+    std::int64_t next_id_ = 0;
+    bool dirty_coeffs_ = true, need_rebuild_ = true, forces_valid_ = false;
+    double checked_dt_ = -1, checked_rmin_ = -1;
+    std::size_t builds_ = 0;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bridgelb::dem

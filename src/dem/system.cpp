@@ -1,0 +1,662 @@
+#include "bridgelb/dem/system.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <utility>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/dem/cohesion_sjkr.hpp"
+#include "bridgelb/dem/neighbour.hpp"
+#include "bridgelb/dem/normal_hertz.hpp"
+#include "bridgelb/dem/normal_hooke.hpp"
+#include "bridgelb/dem/rolling_cdt.hpp"
+#include "bridgelb/dem/rolling_epsd.hpp"
+#include "bridgelb/dem/tangential_history.hpp"
+
+namespace bridgelb::dem {
+
+// Contact lists and per-contact state. Pair k joins pi[k] < or > pj[k] (search order);
+// fi[k] is the force on pi[k] (the force on pj[k] is −fi[k]).
+struct System::Impl {
+    std::vector<int> pi, pj, pc;      // particles and coefficient index
+    std::vector<Vec3> shear, roll;    // tangential spring and rolling spring history
+    std::vector<Vec3> fi, ti, tj;
+    std::vector<double> fn;
+    std::vector<std::uint8_t> touch;
+    std::vector<std::array<int, 3>> segs;  // (law index, begin, end)
+    std::vector<int> gstart, gent;          // per-particle gather list: 2k + side
+    // Wall candidates, grouped by particle (wstart), in (particle, wall) order.
+    std::vector<int> wp, ww, wstart;
+    std::vector<Vec3> wshear, wroll, wpoint;
+    std::vector<double> wfn;
+    std::vector<std::uint8_t> wtouch;
+    std::vector<PairCoeffs> coeff;  // a*ns+b, then ns*ns + a for the wall
+    std::vector<LawSet> laws;
+    std::vector<Vec3> x_build;
+    std::vector<double> r_build;
+    double skin = 0, growth = 0;
+};
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Ctx {
+    const Vec3 *x, *v, *w;
+    const double *r, *m;
+    const std::uint8_t* active;
+    const int *pi, *pj, *pc;
+    const PairCoeffs* coeff;
+    Vec3 *shear, *roll, *fi, *ti, *tj;
+    double* fn;
+    std::uint8_t* touch;
+};
+
+template <class T, class Tn, class Tr, class Tc>
+struct Kernel {
+    static void pairs(const Ctx& c, int b, int e, double dt) {
+#pragma omp parallel for schedule(static) if (e - b > 4000)
+        for (int k = b; k < e; ++k) {
+            const int i = c.pi[k], j = c.pj[k];
+            const Vec3 d = c.x[i] - c.x[j];
+            const double rs = c.r[i] + c.r[j];
+            const double d2 = d.squaredNorm();
+            if (d2 >= rs * rs) {
+                if (c.touch[k]) {
+                    c.touch[k] = 0, c.shear[k].setZero(), c.roll[k].setZero();
+                    c.fi[k].setZero(), c.ti[k].setZero(), c.tj[k].setZero(), c.fn[k] = 0;
+                }
+                continue;
+            }
+            const PairCoeffs& cf = c.coeff[c.pc[k]];
+            ContactGeom g;
+            g.dist = std::sqrt(d2);
+            g.n = d / g.dist;
+            g.delta = rs - g.dist;
+            g.ri = c.r[i], g.rj = c.r[j];
+            g.r_eff = g.ri * g.rj / rs;
+            const double mi = c.m[i], mj = c.m[j];
+            g.m_eff = mi * mj / (mi + mj);
+            const Vec3 vrel = c.v[i] - c.v[j] - (g.ri * c.w[i] + g.rj * c.w[j]).cross(g.n);
+            g.vn = vrel.dot(g.n);
+            g.vt = vrel - g.vn * g.n;
+            g.w_rel = c.w[i] - c.w[j];
+            if constexpr (std::is_same_v<Tr, RollingEpsd>)
+                g.ieff = 1.0 / (1.0 / (1.4 * mi * g.ri * g.ri) + 1.0 / (1.4 * mj * g.rj * g.rj));
+            const NormalResult nr = T::eval(g, cf);
+            const Vec3 ft = Tn::eval(g, cf, nr, c.shear[k], dt);
+            double fc = 0;
+            if constexpr (!std::is_same_v<Tc, CohesionNone>)
+                if (!cf.coh_active_only || (c.active[i] && c.active[j])) fc = Tc::eval(g, cf);
+            const Vec3 mr = Tr::eval(g, cf, nr, c.roll[k], dt);
+            const double fnt = nr.fn + fc;
+            c.fi[k] = fnt * g.n + ft;
+            const Vec3 nxf = g.n.cross(ft);
+            c.ti[k] = -g.ri * nxf + mr;
+            c.tj[k] = -g.rj * nxf - mr;
+            c.fn[k] = fnt;
+            c.touch[k] = 1;
+        }
+    }
+
+    // One particle–wall contact; returns false when not touching (history reset).
+    static bool wall(const Vec3& x, const Vec3& v, const Vec3& w, double r, double m, bool active,
+                     const geometry::Shape& s, const Vec3& vwall, const PairCoeffs& cf, Vec3& shear,
+                     Vec3& roll, Vec3& F, Vec3& Tq, double& fn, Vec3& point, double dt) {
+        const double sd = s.sdf(x);
+        if (sd <= -r) return false;  // |sdf| bounds the true distance from below
+        const Vec3 q = s.closest_boundary_point(x);
+        const Vec3 dv = x - q;
+        const double dd = dv.norm();
+        ContactGeom g;
+        if (sd < 0) {
+            g.dist = dd, g.delta = r - dd;
+            if (g.delta <= 0 || dd <= 0) return false;
+            g.n = dv / dd;
+        } else {  // centre inside the wall: push it back out through the nearest face
+            g.dist = -dd, g.delta = r + dd;
+            g.n = dd > 0 ? Vec3(-dv / dd) : s.normal(x) * -1.0;
+        }
+        g.ri = r, g.rj = 0, g.r_eff = r, g.m_eff = m;
+        const Vec3 vrel = v - r * w.cross(g.n) - vwall;
+        g.vn = vrel.dot(g.n);
+        g.vt = vrel - g.vn * g.n;
+        g.w_rel = w;
+        if constexpr (std::is_same_v<Tr, RollingEpsd>) g.ieff = 1.4 * m * r * r;
+        const NormalResult nr = T::eval(g, cf);
+        const Vec3 ft = Tn::eval(g, cf, nr, shear, dt);
+        double fc = 0;
+        if constexpr (!std::is_same_v<Tc, CohesionNone>)
+            if (!cf.coh_active_only || active) fc = Tc::eval(g, cf);
+        const Vec3 mr = Tr::eval(g, cf, nr, roll, dt);
+        fn = nr.fn + fc;
+        F = fn * g.n + ft;
+        Tq = -r * g.n.cross(ft) + mr;
+        point = q;
+        return true;
+    }
+
+    static double energy(const ContactGeom& g, const PairCoeffs& cf) { return T::energy(g, cf); }
+};
+
+using PairFn = void (*)(const Ctx&, int, int, double);
+using WallFn = bool (*)(const Vec3&, const Vec3&, const Vec3&, double, double, bool,
+                        const geometry::Shape&, const Vec3&, const PairCoeffs&, Vec3&, Vec3&, Vec3&,
+                        Vec3&, double&, Vec3&, double);
+using EnergyFn = double (*)(const ContactGeom&, const PairCoeffs&);
+
+// Law index (LawSet::index) → kernel types.
+template <int I>
+struct KernelOf {
+    static constexpr int coh = I % 2, rol = (I / 2) % 3, tan = (I / 6) % 2, nor = I / 12;
+    using N = std::conditional_t<nor == 0, NormalHooke, NormalHertz>;
+    using Tn = std::conditional_t<tan == 0, TangentialNone, TangentialHistory>;
+    using R = std::conditional_t<rol == 0, RollingNone, std::conditional_t<rol == 1, RollingCdt, RollingEpsd>>;
+    using C = std::conditional_t<coh == 0, CohesionNone, CohesionSjkr>;
+    using K = Kernel<N, Tn, R, C>;
+};
+template <std::size_t... I>
+constexpr std::array<PairFn, sizeof...(I)> pair_table(std::index_sequence<I...>) {
+    return {&KernelOf<int(I)>::K::pairs...};
+}
+template <std::size_t... I>
+constexpr std::array<WallFn, sizeof...(I)> wall_table(std::index_sequence<I...>) {
+    return {&KernelOf<int(I)>::K::wall...};
+}
+template <std::size_t... I>
+constexpr std::array<EnergyFn, sizeof...(I)> energy_table(std::index_sequence<I...>) {
+    return {&KernelOf<int(I)>::K::energy...};
+}
+const auto kPairFns = pair_table(std::make_index_sequence<LawSet::count>{});
+const auto kWallFns = wall_table(std::make_index_sequence<LawSet::count>{});
+const auto kEnergyFns = energy_table(std::make_index_sequence<LawSet::count>{});
+
+double rayleigh_time(double r, double rho, double y, double nu) {
+    const double g = y / (2 * (1 + nu));
+    return M_PI * r * std::sqrt(rho / g) / (0.1631 * nu + 0.8766);
+}
+
+}  // namespace
+
+System::System(Params p) : params_(p), impl_(std::make_unique<Impl>()) {}
+System::~System() = default;
+
+int System::add_species(const Species& s) {
+    validate(s);
+    if (species_index(s.name) >= 0) throw InputError("species '" + s.name + "' is defined twice");
+    species_.push_back(s);
+    dirty_coeffs_ = true;
+    return int(species_.size()) - 1;
+}
+
+int System::species_index(const std::string& name) const {
+    for (std::size_t k = 0; k < species_.size(); ++k)
+        if (species_[k].name == name) return int(k);
+    return -1;
+}
+
+void System::set_pair(int a, int b, const PairSpec& s) {
+    validate(s, fmt::format("pair ({}, {})", species_.at(a).name, species_.at(b).name));
+    pair_specs_.push_back({{std::min(a, b), std::max(a, b)}, s});
+    dirty_coeffs_ = true;
+}
+
+void System::set_wall_pair(int a, const PairSpec& s) {
+    validate(s, fmt::format("pair ({}, wall)", species_.at(a).name));
+    pair_specs_.push_back({{a, -1}, s});
+    dirty_coeffs_ = true;
+}
+
+int System::add_wall(geometry::ShapePtr shape, const Vec3& velocity) {
+    walls_.push_back({std::move(shape), velocity});
+    need_rebuild_ = true, forces_valid_ = false;
+    return int(walls_.size()) - 1;
+}
+
+std::size_t System::add_particle(const Vec3& x, double radius, int sp, const Vec3& v, const Vec3& w) {
+    if (sp < 0 || sp >= int(species_.size())) throw InputError(fmt::format("no species {}", sp));
+    if (!(radius > 0)) throw InputError(fmt::format("particle radius must be > 0 (got {})", radius));
+    const Species& s = species_[sp];
+    const double m = s.density * 4.0 / 3.0 * M_PI * radius * radius * radius;
+    p_.x.push_back(x), p_.v.push_back(v), p_.w.push_back(w);
+    p_.f.push_back(Vec3::Zero()), p_.t.push_back(Vec3::Zero());
+    p_.fext.push_back(Vec3::Zero()), p_.text.push_back(Vec3::Zero());
+    p_.r.push_back(radius), p_.m.push_back(m), p_.inv_m.push_back(1 / m);
+    p_.inv_i.push_back(1 / (0.4 * m * radius * radius));
+    p_.r_prog.push_back(radius);
+    p_.temperature.push_back(kNaN), p_.t_active.push_back(kNaN);
+    p_.species.push_back(sp);
+    p_.id.push_back(next_id_++);
+    p_.active.push_back(s.expansion.enabled ? 0 : 1);
+    p_.fixed.push_back(0);
+    p_.coordination.push_back(0);
+    need_rebuild_ = true, forces_valid_ = false;
+    return p_.size() - 1;
+}
+
+std::size_t System::remove_particles(const std::function<bool(std::size_t)>& drop) {
+    const std::size_t n = p_.size();
+    std::vector<int> map(n, -1);
+    std::size_t o = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!drop(i)) map[i] = int(o++);
+    if (o == n) return 0;
+    auto compact = [&](auto& a) {
+        if (a.size() != n) return;
+        for (std::size_t i = 0; i < n; ++i)
+            if (map[i] >= 0) a[map[i]] = a[i];
+        a.resize(o);
+    };
+    compact(p_.x), compact(p_.v), compact(p_.w), compact(p_.f), compact(p_.t), compact(p_.fext),
+        compact(p_.text), compact(p_.r), compact(p_.m), compact(p_.inv_m), compact(p_.inv_i),
+        compact(p_.r_prog), compact(p_.temperature), compact(p_.t_active), compact(p_.species),
+        compact(p_.id), compact(p_.active), compact(p_.fixed), compact(p_.coordination);
+    Impl& I = *impl_;
+    // Renumber the contact lists so their history survives the rebuild.
+    std::size_t q = 0;
+    for (std::size_t k = 0; k < I.pi.size(); ++k) {
+        const int a = map[I.pi[k]], b = map[I.pj[k]];
+        if (a < 0 || b < 0) continue;
+        I.pi[q] = a, I.pj[q] = b, I.shear[q] = I.shear[k], I.roll[q] = I.roll[k], I.touch[q] = I.touch[k];
+        ++q;
+    }
+    I.pi.resize(q), I.pj.resize(q), I.shear.resize(q), I.roll.resize(q), I.touch.resize(q);
+    q = 0;
+    for (std::size_t k = 0; k < I.wp.size(); ++k) {
+        const int a = map[I.wp[k]];
+        if (a < 0) continue;
+        I.wp[q] = a, I.ww[q] = I.ww[k], I.wshear[q] = I.wshear[k], I.wroll[q] = I.wroll[k];
+        ++q;
+    }
+    I.wp.resize(q), I.ww.resize(q), I.wshear.resize(q), I.wroll.resize(q);
+    need_rebuild_ = true, forces_valid_ = false;
+    return n - o;
+}
+
+PairCoeffs System::coeffs(int a, int b) {
+    prepare(-1);
+    const int ns = int(species_.size());
+    return impl_->coeff[b < 0 ? ns * ns + a : a * ns + b];
+}
+LawSet System::laws(int a, int b) {
+    prepare(-1);
+    const int ns = int(species_.size());
+    return impl_->laws[b < 0 ? ns * ns + a : a * ns + b];
+}
+
+TimeStepReport System::time_step_report() const {
+    TimeStepReport rep;
+    rep.rayleigh = std::numeric_limits<double>::infinity();
+    std::vector<double> rmin(species_.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < p_.size(); ++i) rmin[p_.species[i]] = std::min(rmin[p_.species[i]], p_.r[i]);
+    for (std::size_t k = 0; k < species_.size(); ++k) {
+        if (!std::isfinite(rmin[k])) continue;
+        const Species& s = species_[k];
+        const double tr = rayleigh_time(rmin[k], s.density, s.youngs_modulus, s.poisson_ratio);
+        if (tr < rep.rayleigh) {
+            rep.rayleigh = tr;
+            rep.critical = fmt::format("species '{}' at radius {:.4g} m", s.name, rmin[k]);
+            const double ys = s.youngs_modulus / (2 * (1 - s.poisson_ratio * s.poisson_ratio));
+            const double ms = 0.5 * s.density * 4.0 / 3.0 * M_PI * std::pow(rmin[k], 3);
+            const double rs = 0.5 * rmin[k];
+            rep.hertz = 2.868 * std::pow(ms * ms / (rs * ys * ys * params_.v_char), 0.2);
+        }
+    }
+    rep.limit = 0.2 * rep.rayleigh;
+    return rep;
+}
+
+TimeStepReport System::check_time_step(double dt) const {
+    TimeStepReport rep = time_step_report();
+    if (dt > rep.limit && !params_.dt_override)
+        throw InputError(fmt::format(
+            "DEM time step {:.4g} s exceeds 0.2 × the Rayleigh time ({:.4g} s, {}): the limit is "
+            "dt ≤ {:.4g} s (Hertz contact time at {} m/s: {:.4g} s). Reduce dem.dt or set "
+            "dem.dt_override = true",
+            dt, rep.rayleigh, rep.critical, rep.limit, params_.v_char, rep.hertz));
+    return rep;
+}
+
+void System::prepare(double dt) {
+    Impl& I = *impl_;
+    if (dirty_coeffs_) {
+        const int ns = int(species_.size());
+        I.coeff.assign(ns * ns + ns, PairCoeffs{});
+        I.laws.assign(ns * ns + ns, default_pair_.laws);
+        auto spec_of = [&](int a, int b) {
+            const PairSpec* found = &default_pair_;
+            for (auto& [key, s] : pair_specs_)
+                if (key.first == (b < 0 ? a : std::min(a, b)) && key.second == (b < 0 ? -1 : std::max(a, b)))
+                    found = &s;  // the last given wins
+            return *found;
+        };
+        for (int a = 0; a < ns; ++a) {
+            const Species& A = species_[a];
+            for (int b = 0; b < ns; ++b) {
+                const Species& B = species_[b];
+                const PairSpec s = spec_of(a, b);
+                PairCoeffs c = make_coeffs(s, A.youngs_modulus, A.poisson_ratio, B.youngs_modulus,
+                                           B.poisson_ratio, 0.5 * (A.restitution + B.restitution),
+                                           0.5 * (A.friction + B.friction),
+                                           0.5 * (A.rolling_friction + B.rolling_friction),
+                                           0.5 * (A.cohesion + B.cohesion));
+                c.coh_active_only = A.expansion.cohesive_only_when_active || B.expansion.cohesive_only_when_active;
+                I.coeff[a * ns + b] = c;
+                I.laws[a * ns + b] = s.laws;
+            }
+            const PairSpec s = spec_of(a, -1);
+            PairCoeffs c = make_coeffs(s, A.youngs_modulus, A.poisson_ratio, wall_.youngs_modulus,
+                                       wall_.poisson_ratio, A.restitution, A.friction,
+                                       A.rolling_friction, A.cohesion);
+            c.coh_active_only = A.expansion.cohesive_only_when_active;
+            I.coeff[ns * ns + a] = c;
+            I.laws[ns * ns + a] = s.laws;
+        }
+        dirty_coeffs_ = false;
+        need_rebuild_ = true, forces_valid_ = false;
+    }
+    if (dt > 0 && p_.size() > 0) {
+        double rmin = *std::min_element(p_.r.begin(), p_.r.end());
+        if (dt != checked_dt_ || rmin < checked_rmin_) {
+            check_time_step(dt);
+            checked_dt_ = dt, checked_rmin_ = rmin;
+        }
+    }
+    if (I.skin <= 0 && p_.size() > 0) {
+        double rmin = *std::min_element(p_.r.begin(), p_.r.end());
+        I.skin = params_.skin > 0 ? params_.skin : 0.5 * rmin;
+    }
+}
+
+void System::update_expansion() {
+    const std::size_t n = p_.size();
+    double growth = impl_->growth;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Expansion& e = species_[p_.species[i]].expansion;
+        if (!e.enabled) continue;
+        if (!p_.active[i]) {
+            const bool go = e.trigger == Expansion::Trigger::Time
+                                ? time_ >= e.activation_time
+                                : (!std::isnan(p_.temperature[i]) && p_.temperature[i] >= e.activation_temperature);
+            if (!go) continue;
+            p_.active[i] = 1, p_.t_active[i] = time_;
+        }
+        const double s = time_ - p_.t_active[i];
+        const double gfrac = e.law == Expansion::Law::Linear ? std::min(1.0, s / e.duration)
+                                                             : 1.0 - std::exp(-s / e.duration);
+        const double r = p_.r_prog[i] * (1.0 + (e.ratio - 1.0) * gfrac);
+        if (r == p_.r[i]) continue;
+        p_.r[i] = r;
+        if (!e.conserve_mass) {
+            const double m = species_[p_.species[i]].density * 4.0 / 3.0 * M_PI * r * r * r;
+            p_.m[i] = m, p_.inv_m[i] = 1 / m;
+        }
+        p_.inv_i[i] = 1 / (0.4 * p_.m[i] * r * r);
+        if (i < impl_->r_build.size()) growth = std::max(growth, r - impl_->r_build[i]);
+    }
+    impl_->growth = growth;
+}
+
+void System::rebuild() {
+    Impl& I = *impl_;
+    const int n = int(p_.size());
+    const int ns = int(species_.size());
+    std::vector<int> npi, npj;
+    find_pairs(p_.x, p_.r, I.skin, npi, npj);
+    const int np = int(npi.size());
+    // Group pairs by law combination (stable counting sort: deterministic order).
+    std::vector<int> lidx(np), start(LawSet::count + 1, 0);
+    for (int k = 0; k < np; ++k) {
+        lidx[k] = I.laws[p_.species[npi[k]] * ns + p_.species[npj[k]]].index();
+        ++start[lidx[k] + 1];
+    }
+    for (int c = 0; c < LawSet::count; ++c) start[c + 1] += start[c];
+    I.segs.clear();
+    for (int c = 0; c < LawSet::count; ++c)
+        if (start[c + 1] > start[c]) I.segs.push_back({c, start[c], start[c + 1]});
+    std::vector<int> order(np);
+    {
+        std::vector<int> pos(start.begin(), start.end() - 1);
+        for (int k = 0; k < np; ++k) order[pos[lidx[k]]++] = k;
+    }
+    // History transfer: old contacts keyed by (min, max).
+    std::vector<std::pair<std::uint64_t, int>> old;
+    old.reserve(I.pi.size());
+    for (std::size_t k = 0; k < I.pi.size(); ++k)
+        if (I.touch[k]) {
+            const auto a = std::uint64_t(std::min(I.pi[k], I.pj[k])), b = std::uint64_t(std::max(I.pi[k], I.pj[k]));
+            old.push_back({(a << 32) | b, int(k)});
+        }
+    std::sort(old.begin(), old.end());
+    std::vector<int> pi(np), pj(np), pc(np);
+    std::vector<Vec3> shear(np, Vec3::Zero()), roll(np, Vec3::Zero());
+    std::vector<std::uint8_t> touch(np, 0);
+#pragma omp parallel for schedule(static) if (np > 4000)
+    for (int q = 0; q < np; ++q) {
+        const int k = order[q];
+        const int i = npi[k], j = npj[k];
+        pi[q] = i, pj[q] = j;
+        pc[q] = p_.species[i] * ns + p_.species[j];
+        const std::uint64_t key = (std::uint64_t(std::min(i, j)) << 32) | std::uint64_t(std::max(i, j));
+        auto it = std::lower_bound(old.begin(), old.end(), std::make_pair(key, -1));
+        if (it != old.end() && it->first == key) {
+            const int o = it->second;
+            const double sgn = I.pi[o] == i ? 1.0 : -1.0;  // history is antisymmetric in (i, j)
+            shear[q] = sgn * I.shear[o];
+            roll[q] = sgn * I.roll[o];
+            touch[q] = 1;
+        }
+    }
+    I.pi = std::move(pi), I.pj = std::move(pj), I.pc = std::move(pc);
+    I.shear = std::move(shear), I.roll = std::move(roll), I.touch = std::move(touch);
+    I.fi.assign(np, Vec3::Zero()), I.ti.assign(np, Vec3::Zero()), I.tj.assign(np, Vec3::Zero());
+    I.fn.assign(np, 0.0);
+    // Gather lists in pair order.
+    I.gstart.assign(n + 1, 0);
+    for (int k = 0; k < np; ++k) ++I.gstart[I.pi[k] + 1], ++I.gstart[I.pj[k] + 1];
+    for (int i = 0; i < n; ++i) I.gstart[i + 1] += I.gstart[i];
+    I.gent.resize(2 * std::size_t(np));
+    {
+        std::vector<int> pos(I.gstart.begin(), I.gstart.end() - 1);
+        for (int k = 0; k < np; ++k) I.gent[pos[I.pi[k]]++] = 2 * k, I.gent[pos[I.pj[k]]++] = 2 * k + 1;
+    }
+    // Wall candidates.
+    const int nw = int(walls_.size());
+    std::vector<std::pair<std::uint64_t, int>> wold;
+    for (std::size_t k = 0; k < I.wp.size(); ++k)
+        if (k < I.wtouch.size() && I.wtouch[k])
+            wold.push_back({std::uint64_t(I.wp[k]) * std::uint64_t(nw) + std::uint64_t(I.ww[k]), int(k)});
+    std::sort(wold.begin(), wold.end());
+    std::vector<int> wc(n + 1, 0);
+    auto near = [&](int i, int w) { return walls_[w].shape->sdf(p_.x[i]) > -(p_.r[i] + I.skin); };
+#pragma omp parallel for schedule(static) if (n > 2000)
+    for (int i = 0; i < n; ++i) {
+        int c = 0;
+        for (int w = 0; w < nw; ++w) c += near(i, w);
+        wc[i + 1] = c;
+    }
+    for (int i = 0; i < n; ++i) wc[i + 1] += wc[i];
+    const int nwc = wc[n];
+    std::vector<int> wp(nwc), ww(nwc);
+    std::vector<Vec3> wsh(nwc, Vec3::Zero()), wro(nwc, Vec3::Zero());
+    std::vector<std::uint8_t> wt(nwc, 0);
+#pragma omp parallel for schedule(static) if (n > 2000)
+    for (int i = 0; i < n; ++i) {
+        int o = wc[i];
+        for (int w = 0; w < nw; ++w)
+            if (near(i, w)) {
+                wp[o] = i, ww[o] = w;
+                const std::uint64_t key = std::uint64_t(i) * std::uint64_t(nw) + std::uint64_t(w);
+                auto it = std::lower_bound(wold.begin(), wold.end(), std::make_pair(key, -1));
+                if (it != wold.end() && it->first == key)
+                    wsh[o] = I.wshear[it->second], wro[o] = I.wroll[it->second], wt[o] = 1;
+                ++o;
+            }
+    }
+    I.wp = std::move(wp), I.ww = std::move(ww), I.wshear = std::move(wsh), I.wroll = std::move(wro);
+    I.wtouch = std::move(wt), I.wstart = std::move(wc);
+    I.wfn.assign(nwc, 0.0), I.wpoint.assign(nwc, Vec3::Zero());
+    I.x_build = p_.x, I.r_build = p_.r, I.growth = 0;
+    need_rebuild_ = false;
+    ++builds_;
+}
+
+void System::forces(double dt, bool kick) {
+    Impl& I = *impl_;
+    const int n = int(p_.size());
+    const int ns = int(species_.size());
+    Ctx c{p_.x.data(), p_.v.data(), p_.w.data(), p_.r.data(), p_.m.data(), p_.active.data(),
+          I.pi.data(), I.pj.data(), I.pc.data(), I.coeff.data(), I.shear.data(), I.roll.data(),
+          I.fi.data(), I.ti.data(), I.tj.data(), I.fn.data(), I.touch.data()};
+    for (auto& s : I.segs) kPairFns[s[0]](c, s[1], s[2], dt);
+    const Vec3 g = params_.gravity;
+    const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (n > 2000)
+    for (int i = 0; i < n; ++i) {
+        Vec3 F = p_.m[i] * g + p_.fext[i];
+        Vec3 T = p_.text[i];
+        int coord = 0;
+        for (int q = I.gstart[i]; q < I.gstart[i + 1]; ++q) {
+            const int e = I.gent[q], k = e >> 1;
+            if (e & 1) F -= I.fi[k], T += I.tj[k];
+            else F += I.fi[k], T += I.ti[k];
+            coord += I.touch[k];
+        }
+        for (int q = I.wstart[i]; q < I.wstart[i + 1]; ++q) {
+            const int w = I.ww[q];
+            const int ci = ns * ns + p_.species[i];
+            Vec3 Fw, Tw;
+            const bool on = kWallFns[I.laws[ci].index()](
+                p_.x[i], p_.v[i], p_.w[i], p_.r[i], p_.m[i], p_.active[i], *walls_[w].shape,
+                walls_[w].velocity, I.coeff[ci], I.wshear[q], I.wroll[q], Fw, Tw, I.wfn[q], I.wpoint[q], dt);
+            if (on) {
+                F += Fw, T += Tw, ++coord, I.wtouch[q] = 1;
+            } else if (I.wtouch[q]) {
+                I.wtouch[q] = 0, I.wshear[q].setZero(), I.wroll[q].setZero(), I.wfn[q] = 0;
+            }
+        }
+        p_.f[i] = F, p_.t[i] = T;
+        p_.coordination[i] = coord;
+        if (kick && !p_.fixed[i]) {
+            p_.v[i] += h * p_.inv_m[i] * F;
+            p_.w[i] += h * p_.inv_i[i] * T;
+        }
+    }
+}
+
+void System::compute_forces() {
+    prepare(-1);
+    if (need_rebuild_) rebuild();
+    forces(0.0, false);
+    forces_valid_ = true;
+}
+
+void System::advance(int nsteps, double dt) {
+    if (nsteps <= 0) return;
+    if (!(dt > 0)) throw InputError(fmt::format("DEM time step must be > 0 (got {})", dt));
+    prepare(dt);
+    Impl& I = *impl_;
+    if (p_.size() == 0) {
+        time_ += nsteps * dt, steps_ += nsteps;
+        return;
+    }
+    if (need_rebuild_) rebuild();
+    if (!forces_valid_) forces(dt, false), forces_valid_ = true;
+    bool expandable = false;
+    for (auto& s : species_) expandable = expandable || s.expansion.enabled;
+    const double h = 0.5 * dt;
+    for (int step = 0; step < nsteps; ++step) {
+        const int n = int(p_.size());
+        double maxd2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n > 2000)
+        for (int i = 0; i < n; ++i) {
+            if (p_.fixed[i]) continue;
+            p_.v[i] += h * p_.inv_m[i] * p_.f[i];
+            p_.w[i] += h * p_.inv_i[i] * p_.t[i];
+            p_.x[i] += dt * p_.v[i];
+            maxd2 = std::max(maxd2, (p_.x[i] - I.x_build[i]).squaredNorm());
+        }
+        time_ += dt;
+        ++steps_;
+        if (expandable) update_expansion();
+        if (2.0 * (std::sqrt(maxd2) + I.growth) > I.skin) rebuild();
+        forces(dt, true);
+    }
+}
+
+double System::kinetic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+        e += 0.5 * p_.m[i] * p_.v[i].squaredNorm() + 0.5 / p_.inv_i[i] * p_.w[i].squaredNorm();
+    return e;
+}
+
+double System::gravity_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) e -= p_.m[i] * params_.gravity.dot(p_.x[i]);
+    return e;
+}
+
+double System::elastic_energy() const {
+    const Impl& I = *impl_;
+    const int ns = int(species_.size());
+    double e = 0;
+    for (std::size_t k = 0; k < I.pi.size(); ++k) {
+        const int i = I.pi[k], j = I.pj[k];
+        const double d = (p_.x[i] - p_.x[j]).norm(), rs = p_.r[i] + p_.r[j];
+        if (d >= rs) continue;
+        ContactGeom g;
+        g.delta = rs - d, g.r_eff = p_.r[i] * p_.r[j] / rs;
+        g.m_eff = p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]);
+        const int ci = p_.species[i] * ns + p_.species[j];
+        e += kEnergyFns[I.laws[ci].index()](g, I.coeff[ci]);
+    }
+    for (std::size_t q = 0; q < I.wp.size(); ++q) {
+        const int i = I.wp[q];
+        const auto& s = *walls_[I.ww[q]].shape;
+        const double sd = s.sdf(p_.x[i]);
+        if (sd <= -p_.r[i]) continue;
+        const double dd = (p_.x[i] - s.closest_boundary_point(p_.x[i])).norm();
+        ContactGeom g;
+        g.delta = sd < 0 ? p_.r[i] - dd : p_.r[i] + dd;
+        if (g.delta <= 0) continue;
+        g.r_eff = p_.r[i], g.m_eff = p_.m[i];
+        const int ci = ns * ns + p_.species[i];
+        e += kEnergyFns[I.laws[ci].index()](g, I.coeff[ci]);
+    }
+    return e;
+}
+
+std::size_t System::pair_contacts() const {
+    std::size_t c = 0;
+    for (auto t : impl_->touch) c += t;
+    return c;
+}
+std::size_t System::wall_contacts() const {
+    std::size_t c = 0;
+    for (auto t : impl_->wtouch) c += t;
+    return c;
+}
+double System::mean_coordination() const {
+    if (p_.size() == 0) return 0;
+    double s = 0;
+    for (int c : p_.coordination) s += c;
+    return s / double(p_.size());
+}
+
+std::vector<ContactInfo> System::contacts() const {
+    const Impl& I = *impl_;
+    std::vector<ContactInfo> out;
+    for (std::size_t k = 0; k < I.pi.size(); ++k)
+        if (I.touch[k]) out.push_back({I.pi[k], I.pj[k], p_.x[I.pi[k]], p_.x[I.pj[k]], I.fn[k]});
+    for (std::size_t q = 0; q < I.wp.size(); ++q)
+        if (I.wtouch[q]) out.push_back({I.wp[q], -1 - I.ww[q], p_.x[I.wp[q]], I.wpoint[q], I.wfn[q]});
+    return out;
+}
+
+}  // namespace bridgelb::dem

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "bridgelb/app/run_fluid.hpp"
 #include "bridgelb/app/setup.hpp"
 #include "bridgelb/core/error.hpp"
 
@@ -50,8 +51,8 @@ int run_case_file(const std::string& file, const std::vector<std::string>& overr
     const std::string mode = c.str("simulation.mode");
     auto setup = lattice_setup(c);
     auto conv = checked_converter(setup);
-    (void)conv;
     opt.out_dir = prepare_out_dir(c, opt.out_dir);
+    if (mode == "fluid") return run_fluid_case(c, setup, conv, opt);
     throw InputError(fmt::format("simulation.mode = \"{}\" cannot run in this build yet", mode));
 }
 

@@ -1,0 +1,87 @@
+#include "bridgelb/app/fluid_setup.hpp"
+
+#include <fmt/format.h>
+
+#include "bridgelb/app/developed_profile.hpp"
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/geometry/voxelise.hpp"
+
+namespace bridgelb::app {
+
+namespace {
+
+// Fluid mask of the first interior plane behind a face, in the face's (a, b) order.
+std::vector<std::uint8_t> face_mask(const std::vector<std::uint8_t>& flags, int nx, int ny, int nz,
+                                    int face, int& na, int& nb) {
+    const int axis = face / 2;
+    const bool hi = face % 2;
+    const int n[3] = {nx, ny, nz};
+    const int ia = axis == 0 ? 1 : 0, ib = axis == 2 ? 1 : 2;
+    na = n[ia], nb = n[ib];
+    std::vector<std::uint8_t> m(std::size_t(na) * nb);
+    for (int b = 0; b < nb; ++b)
+        for (int a = 0; a < na; ++a) {
+            int p[3];
+            p[axis] = hi ? n[axis] - 1 : 0, p[ia] = a, p[ib] = b;
+            m[a + std::size_t(na) * b] = flags[p[0] + std::size_t(nx) * (p[1] + std::size_t(ny) * p[2])] == lbm::kFluid;
+        }
+    return m;
+}
+
+}  // namespace
+
+FluidSetup make_fluid(const config::Case& c, const LatticeSetup& s, const units::Converter& conv) {
+    FluidSetup out;
+    out.fluid = std::make_unique<lbm::Fluid<double>>(s.nx, s.ny, s.nz);
+    auto& fl = *out.fluid;
+    fl.set_viscosity(conv.lattice_viscosity());
+    fl.set_collision(c.str("lattice.collision") == "bgk" ? lbm::CollisionKind::bgk : lbm::CollisionKind::trt,
+                     c.real("lattice.trt_magic"));
+    // The fluid solves for the dynamic pressure p − ρ g·x: gravity enters the particles'
+    // buoyancy, not the fluid (so pressure faces stay uniform).
+    Vec3 f = c.vec3("fluid.body_force");
+    fl.set_body_force({conv.to_lattice_force_density(f.x()), conv.to_lattice_force_density(f.y()),
+                       conv.to_lattice_force_density(f.z())});
+
+    auto vox = geometry::voxelise(*s.scene.fluid, s.origin, conv.dx(), s.nx, s.ny, s.nz);
+    fl.set_flags(vox.flags);
+    if (c.str("lattice.walls") == "bouzidi") fl.set_wall_links(vox.links);
+
+    for (int face = 0; face < 6; ++face) {
+        const std::string key = std::string("boundary.") + kFaceNames[face];
+        const std::string type = c.str(key + ".type");
+        out.face_type[face] = type;
+        lbm::FaceCondition fc;
+        if (type == "periodic") {
+            const std::string other = std::string("boundary.") + kFaceNames[face ^ 1] + ".type";
+            if (c.str(other) != "periodic")
+                c.fail(key + ".type", fmt::format("a periodic face needs its opposite face periodic too ({} is \"{}\")",
+                                                  other, c.str(other)));
+            fc.type = lbm::FaceType::periodic;
+        } else if (type == "wall") {
+            fc.type = lbm::FaceType::wall;
+        } else if (type == "pressure") {
+            fc.type = lbm::FaceType::pressure;
+            fc.rho = conv.pressure_to_lattice_density(c.real(key + ".pressure"));
+        } else {
+            fc.type = lbm::FaceType::velocity;
+            Vec3 u = c.vec3(key + ".velocity");
+            for (int i = 0; i < 3; ++i) fc.u[i] = conv.to_lattice_velocity(u[i]);
+            if (c.str(key + ".profile") == "developed") {
+                const int axis = face / 2;
+                int na, nb;
+                auto mask = face_mask(vox.flags, s.nx, s.ny, s.nz, face, na, nb);
+                auto shape = developed_profile(mask, na, nb, 1.0);
+                fc.profile.assign(3 * shape.size(), 0.0);
+                for (std::size_t i = 0; i < shape.size(); ++i)
+                    for (int k = 0; k < 3; ++k) fc.profile[3 * i + k] = shape[i] * fc.u[k];
+                (void)axis;
+            }
+        }
+        fl.set_face(lbm::Face(face), fc);
+    }
+    fl.initialise(1.0, {0.0, 0.0, 0.0});
+    return out;
+}
+
+}  // namespace bridgelb::app

@@ -1,0 +1,162 @@
+#include "bridgelb/app/run_fluid.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "bridgelb/app/fluid_setup.hpp"
+#include "bridgelb/app/progress.hpp"
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/io/pvd.hpp"
+#include "bridgelb/io/vtk_image.hpp"
+#include "bridgelb/version.hpp"
+
+namespace bridgelb::app {
+namespace {
+
+io::ImageData frame(const config::Case& c, const LatticeSetup& s, const units::Converter& conv,
+                    const lbm::Fluid<double>& fl, double t) {
+    io::ImageData img;
+    img.nx = s.nx, img.ny = s.ny, img.nz = s.nz;
+    for (int i = 0; i < 3; ++i) img.origin[i] = s.origin[i];
+    img.spacing = conv.dx();
+    const std::size_t n = std::size_t(s.nx) * s.ny * s.nz;
+    io::ImageField rho{"density [kg/m^3]", 1, std::vector<double>(n)};
+    fl.fill_density(rho.values);
+    io::ImageField p{"pressure [Pa]", 1, std::vector<double>(n)};
+    for (std::size_t i = 0; i < n; ++i) p.values[i] = conv.lattice_density_to_pressure(rho.values[i]);
+    for (auto& v : rho.values) v = conv.to_si_density(v);
+    io::ImageField u{"velocity [m/s]", 3, std::vector<double>(3 * n)};
+    fl.fill_velocity(u.values);
+    for (auto& v : u.values) v = conv.to_si_velocity(v);
+    img.fields = {std::move(u), std::move(p), std::move(rho)};
+    img.flags.resize(n);
+    fl.fill_flags(img.flags);
+    img.metadata["case"] = c.text();
+    img.metadata["case_file"] = c.file();
+    img.metadata["overrides"] = fmt::format("{}", fmt::join(c.overrides(), " "));
+    img.metadata["bridgelb_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+    img.metadata["units"] = "SI: m, s, kg/m^3, Pa (gauge), m/s";
+    img.metadata["time [s]"] = fmt::format("{:.9g}", t);
+    img.metadata["dx [m]"] = fmt::format("{:.9g}", conv.dx());
+    img.metadata["dt [s]"] = fmt::format("{:.9g}", conv.dt());
+    return img;
+}
+
+}  // namespace
+
+int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Converter& conv,
+                   const RunOptions& opt) {
+    auto fs = make_fluid(c, s, conv);
+    auto& fl = *fs.fluid;
+    const std::string name = c.str("simulation.name");
+    const double end_time = c.real("simulation.end_time");
+    const long long steps = end_time > 0 ? (long long)std::ceil(end_time / conv.dt()) : c.integer("simulation.steps");
+    long long every = c.integer("output.every");
+    if (c.real("output.interval") > 0) every = std::max(1LL, (long long)std::llround(c.real("output.interval") / conv.dt()));
+    const bool vtk = c.flag("output.vtk");
+    const double u_limit = c.real("fluid.max_lattice_velocity");
+    const long long check_every = c.integer("simulation.progress_interval");
+    const double steady_tol = c.real("simulation.steady_tolerance");
+
+    io::PvdSeries pvd(opt.out_dir + "/" + name + ".pvd");
+    std::ofstream csv(opt.out_dir + "/" + name + "_flux.csv");
+    if (!csv) throw RunError("cannot write " + opt.out_dir + "/" + name + "_flux.csv");
+    std::vector<int> open_faces;
+    csv << "step,time_s";
+    for (int f = 0; f < 6; ++f)
+        if (fs.face_type[f] == "pressure" || fs.face_type[f] == "velocity") {
+            open_faces.push_back(f);
+            csv << ",Q_out_" << kFaceNames[f] << "_m3_s";
+        }
+    csv << ",mass_rel\n";
+    // Outward volume flux through a face (positive = leaving the domain).
+    auto outflow = [&](int f) {
+        const int axis = f / 2, n[3] = {s.nx, s.ny, s.nz};
+        double q = fl.volume_flux(axis, (f % 2) ? n[axis] - 1 : 0);
+        return conv.to_si_volume_flux((f % 2) ? q : -q);
+    };
+    const double mass0 = fl.total_mass();
+    auto write_frame = [&](long long step) {
+        if (!vtk) return;
+        const std::string file = fmt::format("{}_{:08d}.vti", name, step);
+        io::write_vti(opt.out_dir + "/" + file, frame(c, s, conv, fl, step * conv.dt()));
+        pvd.add(step * conv.dt(), file);
+    };
+    auto monitor = [&](long long step) {
+        csv << step << "," << fmt::format("{:.9g}", step * conv.dt());
+        for (int f : open_faces) csv << "," << fmt::format("{:.9g}", outflow(f));
+        csv << "," << fmt::format("{:.12g}", fl.total_mass() / mass0 - 1.0) << "\n";
+        csv.flush();
+    };
+
+    std::cerr << fmt::format("bridgelb {}: {} cells ({} fluid), {} steps of {:.4g} s, {} threads → {}\n", name,
+                             (long long)s.nx * s.ny * s.nz, fl.fluid_cells(), steps, conv.dt(),
+                             omp_get_max_threads(), opt.out_dir);
+    Progress progress(opt.progress, steps, double(fl.fluid_cells()));
+    write_frame(0);
+    monitor(0);
+    double last_mean = -1;
+    long long step = 0;
+    bool steady = false;
+    for (step = 1; step <= steps; ++step) {
+        fl.step();
+        const bool due_check = step % check_every == 0 || step == steps;
+        if (due_check) {
+            auto h = fl.check_health(u_limit);
+            if (!h.ok) {
+                const Vec3 at = s.origin + (Vec3(h.cell[0], h.cell[1], h.cell[2]).array() + 0.5).matrix() * conv.dx();
+                throw RunError(fmt::format(
+                    "diverged at step {} (t = {:.6g} s): {} = {:.4g} at cell ({}, {}, {}), x = ({:.4g}, {:.4g}, {:.4g}) m. "
+                    "Likely cause: the flow is too fast for the lattice (Mach) or τ is too close to ½ — lower the driving "
+                    "pressure/velocity, raise lattice.tau or lower lattice.u_lattice, or refine lattice.dx. "
+                    "Frames written so far remain in {}",
+                    step, step * conv.dt(), h.what, h.value, h.cell[0], h.cell[1], h.cell[2], at.x(), at.y(), at.z(),
+                    opt.out_dir));
+            }
+            monitor(step);
+            std::string extra;
+            for (int f : open_faces) extra += fmt::format(" Q[{}] = {:.4g} m³/s", kFaceNames[f], outflow(f));
+            progress.update(step, step * conv.dt(), extra);
+        }
+        if (every > 0 && step % every == 0) {
+            write_frame(step);
+            if (steady_tol > 0) {
+                auto m = fl.total_momentum();
+                double mean = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+                if (last_mean > 0 && std::abs(mean - last_mean) <= steady_tol * last_mean) {
+                    steady = true;
+                    break;
+                }
+                last_mean = mean;
+            }
+        }
+    }
+    if (step > steps) step = steps;
+    if (every == 0 || step % every != 0) write_frame(step);
+    progress.finish(step, step * conv.dt());
+
+    nlohmann::json summary;
+    summary["case"] = c.file();
+    summary["mode"] = "fluid";
+    summary["steps"] = step;
+    summary["time_s"] = step * conv.dt();
+    summary["steady"] = steady;
+    summary["dx_m"] = conv.dx(), summary["dt_s"] = conv.dt(), summary["tau"] = conv.tau();
+    summary["mach"] = conv.mach(), summary["reynolds"] = conv.reynolds();
+    summary["cells"] = (long long)s.nx * s.ny * s.nz, summary["fluid_cells"] = fl.fluid_cells();
+    summary["wall_time_s"] = progress.elapsed_s(), summary["mlups"] = progress.mlups();
+    summary["mass_drift_rel"] = fl.total_mass() / mass0 - 1.0;
+    for (int f : open_faces) summary["outflow_m3_s"][kFaceNames[f]] = outflow(f);
+    io::write_file_atomically(opt.out_dir + "/" + name + "_summary.json", summary.dump(2) + "\n");
+    std::cout << fmt::format("{}: {} steps, t = {:.4g} s, {:.1f} MLUPS", name, step, step * conv.dt(), progress.mlups());
+    for (int f : open_faces) std::cout << fmt::format(", Q[{}] = {:.4g} m³/s", kFaceNames[f], outflow(f));
+    std::cout << "\n";
+    return 0;
+}
+
+}  // namespace bridgelb::app

@@ -42,6 +42,7 @@ int check_case_file(const std::string& file, const std::vector<std::string>& ove
     units::Converter conv(setup.converter_input);
     std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode")) << describe(setup, conv);
     conv.check_stability(setup.limits);
+    if (auto map = mud_on_lattice(setup, conv)) std::cout << rheology::format(*map);
     std::cout << "check: ok\n";
     return 0;
 }

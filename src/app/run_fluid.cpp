@@ -19,7 +19,7 @@ namespace bridgelb::app {
 namespace {
 
 io::ImageData frame(const config::Case& c, const LatticeSetup& s, const units::Converter& conv,
-                    const lbm::Fluid<double>& fl, double t) {
+                    const lbm::Fluid<double>& fl, double t, bool local_viscosity) {
     io::ImageData img;
     img.nx = s.nx, img.ny = s.ny, img.nz = s.nz;
     for (int i = 0; i < 3; ++i) img.origin[i] = s.origin[i];
@@ -34,6 +34,16 @@ io::ImageData frame(const config::Case& c, const LatticeSetup& s, const units::C
     fl.fill_velocity(u.values);
     for (auto& v : u.values) v = conv.to_si_velocity(v);
     img.fields = {std::move(u), std::move(p), std::move(rho)};
+    if (local_viscosity) {
+        io::ImageField mu{"apparent viscosity [Pa s]", 1, std::vector<double>(n)};
+        fl.fill_viscosity(mu.values);
+        for (auto& v : mu.values) v = conv.to_si_kinematic_viscosity(v) * conv.density();
+        io::ImageField g{"shear rate [1/s]", 1, std::vector<double>(n)};
+        fl.fill_shear_rate(g.values);
+        for (auto& v : g.values) v = conv.to_si_shear_rate(v);
+        img.fields.push_back(std::move(mu));
+        img.fields.push_back(std::move(g));
+    }
     img.flags.resize(n);
     fl.fill_flags(img.flags);
     img.metadata["case"] = c.text();
@@ -53,6 +63,18 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
                    const RunOptions& opt) {
     auto fs = make_fluid(c, s, conv);
     auto& fl = *fs.fluid;
+    // A non-Newtonian mud steps with its lattice viscosity policy (one kernel per law).
+    auto mud = mud_on_lattice(s, conv);
+    const bool local = mud && !std::holds_alternative<rheology::Newtonian>(s.mud->law);
+    if (local) fl.reset_local_viscosity(conv.lattice_viscosity());
+    long long clamped_low = 0, clamped_high = 0;
+    auto advance = [&] {
+        if (!local) return (void)fl.step();
+        rheology::visit(mud->policy, [&](const auto& visc) {
+            auto st = fl.step(visc);
+            clamped_low += st.clamped_low, clamped_high += st.clamped_high;
+        });
+    };
     const std::string name = c.str("simulation.name");
     const double end_time = c.real("simulation.end_time");
     const long long steps = end_time > 0 ? (long long)std::ceil(end_time / conv.dt()) : c.integer("simulation.steps");
@@ -84,7 +106,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     auto write_frame = [&](long long step) {
         if (!vtk) return;
         const std::string file = fmt::format("{}_{:08d}.vti", name, step);
-        io::write_vti(opt.out_dir + "/" + file, frame(c, s, conv, fl, step * conv.dt()));
+        io::write_vti(opt.out_dir + "/" + file, frame(c, s, conv, fl, step * conv.dt(), local));
         pvd.add(step * conv.dt(), file);
     };
     auto monitor = [&](long long step) {
@@ -104,7 +126,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     long long step = 0;
     bool steady = false;
     for (step = 1; step <= steps; ++step) {
-        fl.step();
+        advance();
         const bool due_check = step % check_every == 0 || step == steps;
         if (due_check) {
             auto h = fl.check_health(u_limit);
@@ -152,6 +174,23 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     summary["wall_time_s"] = progress.elapsed_s(), summary["mlups"] = progress.mlups();
     summary["mass_drift_rel"] = fl.total_mass() / mass0 - 1.0;
     for (int f : open_faces) summary["outflow_m3_s"][kFaceNames[f]] = outflow(f);
+    if (mud) {
+        summary["rheology"] = rheology::to_json(*s.mud);
+        summary["rheology_lattice"] = rheology::to_json(*mud);
+    }
+    if (local) {
+        // How often the viscosity clamp acted: cell-steps below ν_min / above ν_max.
+        const double cell_steps = double(fl.fluid_cells()) * double(step);
+        summary["clamp"] = {{"nu_min_m2_s", conv.to_si_kinematic_viscosity(mud->nu_min)},
+                            {"nu_max_m2_s", conv.to_si_kinematic_viscosity(mud->nu_max)},
+                            {"cell_steps_clamped_low", clamped_low},
+                            {"cell_steps_clamped_high", clamped_high},
+                            {"fraction_clamped", cell_steps > 0 ? double(clamped_low + clamped_high) / cell_steps : 0.0}};
+        std::cout << fmt::format("viscosity clamp [{:.3g}, {:.3g}] m²/s active in {:.3g}% of cell-steps ({} low, {} high)\n",
+                                 conv.to_si_kinematic_viscosity(mud->nu_min), conv.to_si_kinematic_viscosity(mud->nu_max),
+                                 100.0 * (cell_steps > 0 ? double(clamped_low + clamped_high) / cell_steps : 0.0),
+                                 clamped_low, clamped_high);
+    }
     io::write_file_atomically(opt.out_dir + "/" + name + "_summary.json", summary.dump(2) + "\n");
     std::cout << fmt::format("{}: {} steps, t = {:.4g} s, {:.1f} MLUPS", name, step, step * conv.dt(), progress.mlups());
     for (int f : open_faces) std::cout << fmt::format(", Q[{}] = {:.4g} m³/s", kFaceNames[f], outflow(f));

@@ -27,6 +27,11 @@ LatticeSetup lattice_setup(const config::Case& c) {
     in.length = s.scene.aperture > 0 ? s.scene.aperture
                 : s.scene.pipe_diameter > 0 ? s.scene.pipe_diameter
                                             : (s.scene.hi - s.scene.lo).minCoeff();
+    s.reference_shear_rate = in.velocity / in.length;
+    if (c.has("rheology")) {
+        s.mud = rheology::from_case(c);
+        in.viscosity = rheology::eta(s.mud->law, s.reference_shear_rate);
+    }
     in.target_tau = c.real("lattice.tau");
     in.target_lattice_velocity = c.real("lattice.u_lattice");
     if ((in.target_tau > 0) == (in.target_lattice_velocity > 0))
@@ -55,11 +60,19 @@ LatticeSetup lattice_setup(const config::Case& c) {
     return s;
 }
 
+std::optional<rheology::LatticeMap> mud_on_lattice(const LatticeSetup& s, const units::Converter& conv) {
+    if (!s.mud) return std::nullopt;
+    return rheology::map_to_lattice(*s.mud, conv.density(), conv.dx(), conv.dt());
+}
+
 std::string describe(const LatticeSetup& s, const units::Converter& conv) {
     std::string out = fmt::format("geometry: {} in box [{:.4g}, {:.4g}, {:.4g}] – [{:.4g}, {:.4g}, {:.4g}] m\n",
                                   s.scene.kind, s.scene.lo.x(), s.scene.lo.y(), s.scene.lo.z(),
                                   s.scene.hi.x(), s.scene.hi.y(), s.scene.hi.z());
     out += fmt::format("lattice: {} × {} × {} = {:.4g} cells\n", s.nx, s.ny, s.nz, double(s.nx) * s.ny * s.nz);
+    if (s.mud)
+        out += fmt::format("mud: {}\n  reference viscosity {:.4g} Pa·s at the characteristic shear rate U/L = {:.4g} 1/s\n",
+                           rheology::format(*s.mud), s.converter_input.viscosity, s.reference_shear_rate);
     out += conv.summary();
     if (s.scene.aperture > 0)
         out += fmt::format("  cells across the aperture: {:.3g}\n", s.scene.aperture / conv.dx());

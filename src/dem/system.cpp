@@ -213,9 +213,14 @@ void System::set_wall_pair(int a, const PairSpec& s) {
 }
 
 int System::add_wall(geometry::ShapePtr shape, const Vec3& velocity) {
-    walls_.push_back({std::move(shape), velocity});
+    walls_.push_back({std::move(shape), velocity, true});
     need_rebuild_ = true, forces_valid_ = false;
     return int(walls_.size()) - 1;
+}
+
+void System::set_wall_enabled(int w, bool on) {
+    walls_.at(w).enabled = on;
+    need_rebuild_ = true, forces_valid_ = false;
 }
 
 std::size_t System::add_particle(const Vec3& x, double radius, int sp, const Vec3& v, const Vec3& w) {
@@ -473,7 +478,9 @@ void System::rebuild() {
             wold.push_back({std::uint64_t(I.wp[k]) * std::uint64_t(nw) + std::uint64_t(I.ww[k]), int(k)});
     std::sort(wold.begin(), wold.end());
     std::vector<int> wc(n + 1, 0);
-    auto near = [&](int i, int w) { return walls_[w].shape->sdf(p_.x[i]) > -(p_.r[i] + I.skin); };
+    auto near = [&](int i, int w) {
+        return walls_[w].enabled && walls_[w].shape->sdf(p_.x[i]) > -(p_.r[i] + I.skin);
+    };
 #pragma omp parallel for schedule(static) if (n > 2000)
     for (int i = 0; i < n; ++i) {
         int c = 0;

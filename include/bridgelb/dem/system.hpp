@@ -83,6 +83,10 @@ public:
     /// its index. `velocity` moves the wall surface tangentially (its shape does not move).
     int add_wall(geometry::ShapePtr shape, const Vec3& velocity = Vec3::Zero());
     std::size_t wall_count() const { return walls_.size(); }
+    /// Switches a wall off (e.g. lifting the cylinder of a column-collapse test) or on again.
+    void set_wall_enabled(int w, bool on);
+    bool wall_enabled(std::size_t w) const { return walls_.at(w).enabled; }
+    const geometry::Shape& wall_shape(std::size_t w) const { return *walls_.at(w).shape; }
     std::size_t add_particle(const Vec3& x, double radius, int species, const Vec3& v = Vec3::Zero(),
                              const Vec3& w = Vec3::Zero());
     /// Removes the particles for which `drop(i)` is true (e.g. those leaving an outlet).
@@ -138,6 +142,7 @@ private:
     struct Wall {
         geometry::ShapePtr shape;
         Vec3 velocity;
+        bool enabled = true;
     };
     std::vector<Wall> walls_;
     Particles p_;

@@ -1,0 +1,73 @@
+#pragma once
+// Particle insertion. Random sequential insertion (largest first) of non-overlapping spheres
+// in a region, to a target solids volume fraction or particle count, several species mixed
+// by volume, each with its own size distribution; and continuous injection through an inlet
+// area at a set solids concentration and velocity. Every random draw comes from one seeded
+// generator, so a seed gives the same particles on any machine with the same library.
+#include <cstdint>
+#include <vector>
+
+#include "bridgelb/dem/psd.hpp"
+#include "bridgelb/dem/system.hpp"
+#include "bridgelb/geometry/sdf.hpp"
+
+namespace bridgelb::dem {
+
+struct SpeciesShare {
+    int species = 0;
+    double fraction = 1;  ///< share of the solids volume (of the count, when inserting by count)
+    SizeDistribution psd;
+};
+
+struct InsertRequest {
+    geometry::ShapePtr region;    ///< where centres may go (sdf < −r inside); finite bounds
+    double volume_fraction = 0;   ///< solids volume / region volume (used when count == 0)
+    std::size_t count = 0;        ///< exact number of particles (0: use volume_fraction)
+    std::vector<SpeciesShare> mix;
+    std::uint64_t seed = 1;
+    int max_attempts = 5000;      ///< random tries per particle before giving up
+    Vec3 velocity = Vec3::Zero();
+};
+
+struct InsertReport {
+    std::size_t inserted = 0;
+    double region_volume = 0;     ///< m³ (region ∩ open side of every wall), Monte Carlo
+    double volume_fraction = 0;   ///< reached
+};
+
+/// Inserts into `sys` avoiding its particles and walls. InputError when the target cannot be
+/// reached, saying how far insertion got.
+InsertReport insert_random(System& sys, const InsertRequest& req);
+
+/// Continuous injection through a rectangular (or circular, radius > 0) inlet.
+struct InjectRequest {
+    Vec3 centre = Vec3::Zero();
+    Vec3 direction = Vec3(1, 0, 0);  ///< flow direction into the domain (unit)
+    Vec3 axis_u = Vec3(0, 1, 0);     ///< in-plane axis of the rectangle
+    double half_u = 1e-3, half_v = 1e-3;  ///< rectangle half sizes (m)
+    double radius = 0;               ///< > 0: a disk of this radius instead
+    double concentration = 0.1;      ///< solids volume fraction of the injected stream
+    double speed = 0.1;              ///< m/s
+    double start = 0, stop = 1e300;  ///< injection window (s)
+    std::vector<SpeciesShare> mix;
+    std::uint64_t seed = 7;
+};
+
+class Injector {
+public:
+    explicit Injector(InjectRequest r);
+    /// Injects what the stream carries between the last call and sys.time().
+    std::size_t step(System& sys);
+    std::size_t injected() const { return injected_; }
+    double area() const;
+
+private:
+    InjectRequest r_;
+    std::mt19937_64 rng_;
+    double last_t_ = -1, debt_ = 0;
+    double pending_d_ = 0;
+    int pending_s_ = 0;
+    std::size_t injected_ = 0;
+};
+
+}  // namespace bridgelb::dem

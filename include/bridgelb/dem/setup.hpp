@@ -1,0 +1,28 @@
+#pragma once
+// Builds a DEM system from a case file: species, pair laws, walls, insertion and injection.
+// The only DEM code that reads config::Case; the kernels take the plain data it fills in.
+#include <memory>
+#include <optional>
+
+#include "bridgelb/config/case.hpp"
+#include "bridgelb/dem/insertion.hpp"
+#include "bridgelb/dem/system.hpp"
+
+namespace bridgelb::dem {
+
+struct CaseSetup {
+    std::unique_ptr<System> system;
+    std::optional<Injector> injector;
+    double dt = 1e-6, end_time = 0, output_interval = 0;
+    Vec3 lo, hi;  ///< domain box
+    bool remove_outside = true;
+    InsertReport inserted;
+    TimeStepReport step;
+};
+
+/// Species, laws, walls (from geometry::build_scene), insertion; InputError on bad input.
+CaseSetup setup_from_case(const config::Case& c);
+/// The species, laws and walls only (no insertion), for a coupling that adds its own.
+void add_species_and_laws(const config::Case& c, System& s);
+
+}  // namespace bridgelb::dem

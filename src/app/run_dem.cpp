@@ -1,0 +1,92 @@
+#include "bridgelb/app/run_dem.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "bridgelb/dem/output.hpp"
+#include "bridgelb/dem/setup.hpp"
+#include "bridgelb/io/pvd.hpp"
+#include "bridgelb/version.hpp"
+
+namespace bridgelb::app {
+
+namespace {
+void describe(const dem::CaseSetup& s) {
+    std::cout << fmt::format(
+        "DEM: {} species, {} walls, {} particles inserted (volume fraction {:.4f}), dt = {:.4g} s\n"
+        "     Rayleigh time {:.4g} s ({}), limit 0.2 t_R = {:.4g} s, Hertz contact time {:.4g} s\n",
+        s.system->species().size(), s.system->wall_count(), s.inserted.inserted, s.inserted.volume_fraction, s.dt,
+        s.step.rayleigh, s.step.critical, s.step.limit, s.step.hertz);
+}
+}  // namespace
+
+int check_dem_case(const config::Case& c) {
+    auto s = dem::setup_from_case(c);
+    describe(s);
+    return 0;
+}
+
+int run_dem_case(const config::Case& c, const RunOptions& opt) {
+    auto setup = dem::setup_from_case(c);
+    describe(setup);
+    dem::System& s = *setup.system;
+    const std::string name = c.str("simulation.name");
+    const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
+    io::PvdSeries pvd(dir + "/" + name + ".pvd");
+    dem::EnergySeries energy(dir + "/" + name + "-dem.csv");
+    const std::map<std::string, std::string> meta = {{"bridgelb_version", ::bridgelb::kGitVersion},
+                                                     {"case", c.file()}, {"dt_s", fmt::format("{}", setup.dt)}};
+    int frame = 0;
+    auto write = [&] {
+        const std::string p = fmt::format("{}-particles-{:06d}.vtp", name, frame);
+        const std::string q = fmt::format("{}-contacts-{:06d}.vtp", name, frame);
+        dem::write_particles_vtp(dir + "/" + p, s, meta);
+        dem::write_contacts_vtp(dir + "/" + q, s, meta);
+        pvd.add(s.time(), p, 1);
+        pvd.add(s.time(), q, 2);
+        energy.add(s);
+        ++frame;
+    };
+    s.compute_forces();
+    write();
+    const double dt = setup.dt;
+    // Inject (and drop particles that left the box) every ~0.1 ms of simulated time.
+    const int chunk = std::max(1, int(std::lround(1e-4 / dt)));
+    const auto t0 = std::chrono::steady_clock::now();
+    double next_out = setup.output_interval;
+    std::int64_t psteps = 0;
+    while (s.time() < setup.end_time - 0.5 * dt) {
+        const int n = int(std::min<double>(chunk, std::ceil((setup.end_time - s.time()) / dt - 1e-9)));
+        if (setup.injector) setup.injector->step(s);
+        s.advance(n, dt);
+        psteps += std::int64_t(n) * std::int64_t(s.particles().size());
+        if (setup.remove_outside) {
+            const auto& P = s.particles();
+            s.remove_particles([&](std::size_t i) {
+                return (P.x[i].array() < setup.lo.array()).any() || (P.x[i].array() > setup.hi.array()).any();
+            });
+        }
+        if (setup.output_interval > 0 && s.time() >= next_out - 0.5 * dt) {
+            write();
+            next_out += setup.output_interval;
+        }
+        if (opt.progress) {
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::cout << fmt::format("\rDEM t = {:.5f} / {:.5f} s  particles {}  contacts {}  coordination {:.2f}  "
+                                     "{:.3g} particle-steps/s   ",
+                                     s.time(), setup.end_time, s.particles().size(), s.pair_contacts() + s.wall_contacts(),
+                                     s.mean_coordination(), psteps / std::max(wall, 1e-9))
+                      << std::flush;
+        }
+    }
+    if (opt.progress) std::cout << "\n";
+    if (setup.output_interval <= 0 || frame == 1) write();
+    std::cout << fmt::format("DEM done: {} steps, {} particles, output in {}/{}.pvd\n", s.steps(), s.particles().size(),
+                             dir, name);
+    return 0;
+}
+
+}  // namespace bridgelb::app

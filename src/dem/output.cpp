@@ -1,0 +1,124 @@
+#include "bridgelb/dem/output.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <filesystem>
+
+#include "bridgelb/core/error.hpp"
+
+namespace bridgelb::dem {
+namespace {
+
+void add_vec(vtkPointData* pd, const char* name, const std::vector<Vec3>& v) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(3);
+    a->SetNumberOfTuples(vtkIdType(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) a->SetTuple3(vtkIdType(i), v[i].x(), v[i].y(), v[i].z());
+    pd->AddArray(a);
+}
+
+void write(const std::string& path, vtkPolyData* pd, const std::map<std::string, std::string>& meta) {
+    for (auto& [k, v] : meta) {
+        vtkNew<vtkStringArray> s;
+        s->SetName(k.c_str());
+        s->InsertNextValue(v);
+        pd->GetFieldData()->AddArray(s);
+    }
+    const std::string tmp = path + ".tmp.vtp";
+    vtkNew<vtkXMLPolyDataWriter> w;
+    w->SetFileName(tmp.c_str());
+    w->SetInputData(pd);
+    w->SetDataModeToBinary();
+    w->SetCompressorTypeToZLib();
+    if (w->Write() != 1) throw RunError(fmt::format("VTK could not write '{}'", tmp));
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw RunError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+}
+
+}  // namespace
+
+void write_particles_vtp(const std::string& path, const System& s, const std::map<std::string, std::string>& meta) {
+    const Particles& P = s.particles();
+    const vtkIdType n = vtkIdType(P.size());
+    vtkNew<vtkPoints> pts;
+    pts->SetDataTypeToDouble();
+    pts->SetNumberOfPoints(n);
+    vtkNew<vtkCellArray> verts;
+    for (vtkIdType i = 0; i < n; ++i) {
+        pts->SetPoint(i, P.x[i].x(), P.x[i].y(), P.x[i].z());
+        verts->InsertNextCell(1, &i);
+    }
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    pd->SetVerts(verts);
+    auto* d = pd->GetPointData();
+    vtkNew<vtkTypeInt64Array> id;
+    id->SetName("id");
+    vtkNew<vtkIntArray> sp, co;
+    sp->SetName("species"), co->SetName("coordination");
+    vtkNew<vtkDoubleArray> r;
+    r->SetName("radius");
+    vtkNew<vtkUnsignedCharArray> act;
+    act->SetName("activated");
+    for (vtkIdType i = 0; i < n; ++i) {
+        id->InsertNextValue(P.id[i]), sp->InsertNextValue(P.species[i]), co->InsertNextValue(P.coordination[i]);
+        r->InsertNextValue(P.r[i]), act->InsertNextValue(P.active[i]);
+    }
+    d->AddArray(id), d->AddArray(sp), d->AddArray(r), d->AddArray(co), d->AddArray(act);
+    add_vec(d, "velocity", P.v);
+    add_vec(d, "angular_velocity", P.w);
+    add_vec(d, "force", P.f);
+    write(path, pd, meta);
+}
+
+void write_contacts_vtp(const std::string& path, const System& s, const std::map<std::string, std::string>& meta) {
+    const auto cs = s.contacts();
+    vtkNew<vtkPoints> pts;
+    pts->SetDataTypeToDouble();
+    vtkNew<vtkCellArray> lines;
+    vtkNew<vtkDoubleArray> fn;
+    fn->SetName("normal_force");
+    vtkNew<vtkIntArray> wall;
+    wall->SetName("wall");  // −1: particle pair, else the wall index
+    for (auto& c : cs) {
+        vtkIdType ids[2] = {pts->InsertNextPoint(c.xi.data()), pts->InsertNextPoint(c.xj.data())};
+        lines->InsertNextCell(2, ids);
+        fn->InsertNextValue(c.fn);
+        wall->InsertNextValue(c.j < 0 ? -1 - c.j : -1);
+    }
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    pd->SetLines(lines);
+    pd->GetCellData()->AddArray(fn);
+    pd->GetCellData()->AddArray(wall);
+    write(path, pd, meta);
+}
+
+EnergySeries::EnergySeries(const std::string& path) : f_(path) {
+    if (!f_) throw RunError("cannot write " + path);
+    f_ << "time_s,kinetic_J,gravity_J,elastic_J,particles,pair_contacts,wall_contacts,mean_coordination\n";
+}
+
+void EnergySeries::add(const System& s) {
+    f_ << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g}\n", s.time(), s.kinetic_energy(),
+                      s.gravity_energy(), s.elastic_energy(), s.particles().size(), s.pair_contacts(),
+                      s.wall_contacts(), s.mean_coordination());
+    f_.flush();
+}
+
+}  // namespace bridgelb::dem

@@ -1,0 +1,219 @@
+#include "bridgelb/dem/setup.hpp"
+
+#include <fmt/format.h>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/geometry/scene.hpp"
+
+namespace bridgelb::dem {
+namespace {
+
+std::string sp_path(std::size_t k, const std::string& key) { return fmt::format("dem.species[{}].{}", k, key); }
+
+Species read_species(const config::Case& c, std::size_t k) {
+    Species s;
+    s.name = c.str(sp_path(k, "name"));
+    s.density = c.real(sp_path(k, "density"));
+    s.youngs_modulus = c.real(sp_path(k, "youngs_modulus"));
+    s.poisson_ratio = c.real(sp_path(k, "poisson_ratio"));
+    s.restitution = c.real(sp_path(k, "restitution"));
+    s.friction = c.real(sp_path(k, "friction"));
+    s.rolling_friction = c.real(sp_path(k, "rolling_friction"));
+    s.cohesion = c.real(sp_path(k, "cohesion"));
+    Expansion& e = s.expansion;
+    e.enabled = c.flag(sp_path(k, "expandable"));
+    e.ratio = c.real(sp_path(k, "expansion_ratio"));
+    e.trigger = c.str(sp_path(k, "activation")) == "temperature" ? Expansion::Trigger::Temperature : Expansion::Trigger::Time;
+    e.activation_time = c.real(sp_path(k, "activation_time"));
+    e.activation_temperature = c.real(sp_path(k, "activation_temperature"));
+    e.law = c.str(sp_path(k, "expansion_law")) == "linear" ? Expansion::Law::Linear : Expansion::Law::Exponential;
+    e.duration = c.real(sp_path(k, "expansion_time"));
+    e.conserve_mass = c.flag(sp_path(k, "conserve_mass"));
+    e.cohesive_only_when_active = c.str(sp_path(k, "cohesion_when")) == "activated";
+    try {
+        validate(s);
+    } catch (const InputError& err) {
+        c.fail(sp_path(k, "name"), err.what());
+    }
+    return s;
+}
+
+SizeDistribution read_psd(const config::Case& c, std::size_t k) {
+    const auto basis = c.str(sp_path(k, "psd_basis")) == "number" ? SizeDistribution::Basis::Number
+                                                                 : SizeDistribution::Basis::Volume;
+    const std::string kind = c.str(sp_path(k, "psd"));
+    try {
+        if (kind == "lognormal") {
+            const double dmax = c.real(sp_path(k, "d_max"));
+            return SizeDistribution::lognormal(c.real(sp_path(k, "d10")), c.real(sp_path(k, "d50")),
+                                               c.real(sp_path(k, "d90")), basis, c.real(sp_path(k, "d_min")),
+                                               dmax > 0 ? dmax : std::numeric_limits<double>::infinity());
+        }
+        if (kind == "sieve")
+            return SizeDistribution::sieve(c.reals(sp_path(k, "sieve_sizes")), c.reals(sp_path(k, "sieve_passing")), basis);
+        return SizeDistribution::classes(c.reals(sp_path(k, "diameters")), c.reals(sp_path(k, "fractions")), basis);
+    } catch (const InputError& err) {
+        c.fail(sp_path(k, "psd"), err.what());
+    }
+}
+
+std::vector<SpeciesShare> read_mix(const config::Case& c, const System& s, const std::string& sec,
+                                   const std::vector<SizeDistribution>& psd) {
+    std::vector<std::string> names = c.has(sec + ".species") ? c.strings(sec + ".species") : std::vector<std::string>{};
+    if (names.empty())
+        for (auto& sp : s.species()) names.push_back(sp.name);
+    std::vector<double> f = c.has(sec + ".species_fractions") ? c.reals(sec + ".species_fractions")
+                                                              : std::vector<double>(names.size(), 1.0 / names.size());
+    if (f.size() != names.size())
+        c.fail(sec + ".species_fractions", fmt::format("{} fractions for {} species", f.size(), names.size()));
+    double sum = 0;
+    for (double x : f) sum += x;
+    if (std::abs(sum - 1) > 1e-6) c.fail(sec + ".species_fractions", fmt::format("fractions sum to {:.6g}, not 1", sum));
+    std::vector<SpeciesShare> mix;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        const int id = s.species_index(names[k]);
+        if (id < 0) c.fail(sec + ".species", "unknown species '" + names[k] + "'");
+        mix.push_back({id, f[k], psd[id]});
+    }
+    return mix;
+}
+
+}  // namespace
+
+void add_species_and_laws(const config::Case& c, System& s) {
+    const std::size_t ns = c.count("dem.species");
+    if (ns == 0) throw InputError(c.file() + ": no [[dem.species]] table: a DEM run needs at least one species");
+    for (std::size_t k = 0; k < ns; ++k) s.add_species(read_species(c, k));
+    s.set_wall_material({c.real("dem.wall.youngs_modulus"), c.real("dem.wall.poisson_ratio")});
+    if (!(c.real("dem.wall.youngs_modulus") > 0)) c.fail("dem.wall.youngs_modulus", "must be > 0 Pa");
+    auto laws_of = [&](const std::string& prefix, const LawSet& def) {
+        LawSet l = def;
+        try {
+            if (prefix.empty()) {
+                l.normal = normal_law(c.str("dem.normal"));
+                l.tangential = tangential_law(c.str("dem.tangential"));
+                l.rolling = rolling_law(c.str("dem.rolling"));
+                l.cohesion = cohesion_law(c.str("dem.cohesion"));
+            } else {
+                if (c.has(prefix + "normal")) l.normal = normal_law(c.str(prefix + "normal"));
+                if (c.has(prefix + "tangential")) l.tangential = tangential_law(c.str(prefix + "tangential"));
+                if (c.has(prefix + "rolling")) l.rolling = rolling_law(c.str(prefix + "rolling"));
+                if (c.has(prefix + "cohesion")) l.cohesion = cohesion_law(c.str(prefix + "cohesion"));
+            }
+        } catch (const InputError& e) {
+            throw InputError(c.file() + ": " + (prefix.empty() ? std::string("[dem]") : prefix) + ": " + e.what());
+        }
+        return l;
+    };
+    PairSpec def;
+    def.laws = laws_of("", LawSet{});
+    def.clip_normal_force = c.flag("dem.clip_normal_force");
+    def.v_char = c.real("dem.v_char");
+    s.default_pair() = def;
+    for (std::size_t k = 0; k < c.count("dem.pair"); ++k) {
+        const std::string q = fmt::format("dem.pair[{}].", k);
+        auto names = c.strings(q + "species");
+        PairSpec p = def;
+        p.laws = laws_of(q, def.laws);
+        if (c.has(q + "restitution")) p.restitution = c.real(q + "restitution");
+        if (c.has(q + "friction")) p.friction = c.real(q + "friction");
+        if (c.has(q + "rolling_friction")) p.rolling_friction = c.real(q + "rolling_friction");
+        if (c.has(q + "cohesion_energy")) p.cohesion = c.real(q + "cohesion_energy");
+        p.kn = c.real(q + "kn"), p.kt = c.real(q + "kt"), p.eta_r = c.real(q + "eta_r");
+        const int a = s.species_index(names[0]);
+        const int b = names[1] == "wall" ? -1 : s.species_index(names[1]);
+        if (a < 0 || (b < 0 && names[1] != "wall"))
+            c.fail(q + "species", fmt::format("unknown species in ['{}', '{}']", names[0], names[1]));
+        try {
+            if (b < 0) s.set_wall_pair(a, p);
+            else s.set_pair(a, b, p);
+        } catch (const InputError& e) {
+            c.fail(q + "species", e.what());
+        }
+    }
+}
+
+CaseSetup setup_from_case(const config::Case& c) {
+    CaseSetup out;
+    const geometry::Scene scene = geometry::build_scene(c);
+    Params pr;
+    pr.gravity = c.has("dem.gravity") ? c.vec3("dem.gravity") : scene.gravity;
+    pr.skin = c.real("dem.skin") > 0 ? c.real("dem.skin") : -1;
+    pr.dt_override = c.flag("dem.dt_override");
+    pr.v_char = c.real("dem.v_char");
+    out.system = std::make_unique<System>(pr);
+    System& s = *out.system;
+    add_species_and_laws(c, s);
+    out.lo = scene.lo, out.hi = scene.hi;
+    if (c.str("dem.walls") == "box_planes") {
+        for (int k = 0; k < 3; ++k) {
+            Vec3 n = Vec3::Zero();
+            n[k] = -1;
+            s.add_wall(geometry::make_half_space(n, -scene.lo[k]));
+            n[k] = 1;
+            s.add_wall(geometry::make_half_space(n, scene.hi[k]));
+        }
+    } else {
+        s.add_wall(scene.fluid);
+    }
+    std::vector<SizeDistribution> psd;
+    for (std::size_t k = 0; k < c.count("dem.species"); ++k) psd.push_back(read_psd(c, k));
+    const auto seed = std::uint64_t(c.integer("dem.seed"));
+    if (c.has("dem.insert.region_min") || c.has("dem.insert.region_max")) {
+        InsertRequest req;
+        req.region = geometry::make_box(c.vec3("dem.insert.region_min"), c.vec3("dem.insert.region_max"));
+        req.volume_fraction = c.real("dem.insert.volume_fraction");
+        req.count = std::size_t(c.integer("dem.insert.count"));
+        if (req.count == 0 && !(req.volume_fraction > 0))
+            c.fail("dem.insert.volume_fraction", "give a volume fraction in (0, 1) or dem.insert.count");
+        req.mix = read_mix(c, s, "dem.insert", psd);
+        req.seed = seed;
+        req.max_attempts = int(c.integer("dem.insert.max_attempts"));
+        req.velocity = c.vec3("dem.insert.velocity");
+        try {
+            out.inserted = insert_random(s, req);
+        } catch (const InputError& e) {
+            c.fail("dem.insert.volume_fraction", e.what());
+        }
+    }
+    if (c.flag("dem.inject.enabled")) {
+        InjectRequest r;
+        r.centre = c.vec3("dem.inject.centre"), r.direction = c.vec3("dem.inject.direction");
+        r.axis_u = c.vec3("dem.inject.axis");
+        r.half_u = c.real("dem.inject.half_width"), r.half_v = c.real("dem.inject.half_height");
+        r.radius = c.real("dem.inject.radius");
+        r.concentration = c.real("dem.inject.concentration"), r.speed = c.real("dem.inject.speed");
+        r.start = c.real("dem.inject.start"), r.stop = c.real("dem.inject.stop");
+        r.mix = read_mix(c, s, "dem.inject", psd);
+        r.seed = seed + 1;
+        out.injector.emplace(r);
+    }
+    out.dt = c.real("dem.dt");
+    out.end_time = c.real("dem.end_time");
+    out.output_interval = c.real("dem.output_interval");
+    out.remove_outside = c.flag("dem.remove_outside");
+    if (s.particles().size() > 0) {
+        try {
+            out.step = s.check_time_step(out.dt);
+        } catch (const InputError& e) {
+            c.fail("dem.dt", e.what());
+        }
+    } else {
+        // Injection only: check against the smallest diameter that will enter.
+        double dmin = 1e300;
+        for (auto& p : psd) dmin = std::min(dmin, p.min_diameter());
+        System probe(pr);
+        for (auto& sp : s.species()) {
+            const int id = probe.add_species(sp);
+            probe.add_particle(Vec3::Zero(), dmin / 2, id);
+        }
+        try {
+            out.step = probe.check_time_step(out.dt);
+        } catch (const InputError& e) {
+            c.fail("dem.dt", e.what());
+        }
+    }
+    return out;
+}
+
+}  // namespace bridgelb::dem

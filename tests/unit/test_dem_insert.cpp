@@ -1,0 +1,183 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/dem/insertion.hpp"
+#include "bridgelb/dem/psd.hpp"
+
+using namespace bridgelb;
+using namespace bridgelb::dem;
+
+namespace {
+Species grain(const std::string& n) {
+    Species s;
+    s.name = n, s.density = 2500, s.youngs_modulus = 1e7;
+    return s;
+}
+}  // namespace
+
+TEST(DemPsd, TenThousandInsertedParticlesReproduceD10D50D90) {
+    // Request by volume, like the reference study's SMP (D50 = 1.637 mm, 0.6–2.14 mm; Lee et
+    // al. 2022 §2.4): d10 = 1.25 mm, d50 = 1.637 mm, d90 = 2.144 mm (lognormal: d50² = d10·d90).
+    // Volume percentiles of a number sample are noisy in the upper tail, hence a PSD no
+    // wider than the study's; the wide number-basis case is checked below.
+    const double d10 = 1.25e-3, d50 = 1.637e-3, d90 = 2.144e-3;
+    System s;
+    const int a = s.add_species(grain("lcm"));
+    InsertRequest req;
+    req.region = geometry::make_box(Vec3(0, 0, 0), Vec3(0.15, 0.15, 0.15));
+    req.count = 10000;
+    req.seed = 2024;
+    req.mix = {{a, 1.0, SizeDistribution::lognormal(d10, d50, d90, SizeDistribution::Basis::Volume)}};
+    auto rep = insert_random(s, req);
+    ASSERT_EQ(rep.inserted, 10000u);
+    std::vector<double> d;
+    for (double r : s.particles().r) d.push_back(2 * r);
+    EXPECT_NEAR(volume_percentile(d, 0.1) / d10, 1.0, 0.03);
+    EXPECT_NEAR(volume_percentile(d, 0.5) / d50, 1.0, 0.03);
+    EXPECT_NEAR(volume_percentile(d, 0.9) / d90, 1.0, 0.03);
+    // A wide PSD by number (d90/d10 = 7, the study spans 0.2–2.6 mm): number percentiles.
+    {
+        System s2;
+        const int b = s2.add_species(grain("wide"));
+        InsertRequest r2 = req;
+        r2.region = geometry::make_box(Vec3(0, 0, 0), Vec3(0.12, 0.12, 0.12));
+        r2.mix = {{b, 1.0, SizeDistribution::lognormal(0.3e-3, 0.8e-3, 0.8e-3 * 0.8 / 0.3, SizeDistribution::Basis::Number)}};
+        insert_random(s2, r2);
+        std::vector<double> dn;
+        for (double r : s2.particles().r) dn.push_back(2 * r);
+        std::sort(dn.begin(), dn.end());
+        EXPECT_NEAR(dn[1000] / 0.3e-3, 1.0, 0.03);
+        EXPECT_NEAR(dn[5000] / 0.8e-3, 1.0, 0.03);
+        EXPECT_NEAR(dn[9000] / (0.8e-3 * 0.8 / 0.3), 1.0, 0.03);
+    }
+    // No two inserted particles overlap.
+    const auto& P = s.particles();
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < 2000; ++i)
+        for (std::size_t j = i + 1; j < P.size(); ++j) bad += (P.x[i] - P.x[j]).norm() < P.r[i] + P.r[j];
+    EXPECT_EQ(bad, 0u);
+}
+
+TEST(DemPsd, DiscreteClassesAndSieveByVolume) {
+    std::mt19937_64 rng(1);
+    // Equal volume of 1 mm and 2 mm grains: 8 small per large by number.
+    auto c = SizeDistribution::classes({1e-3, 2e-3}, {0.5, 0.5}, SizeDistribution::Basis::Volume);
+    int small = 0, n = 90000;
+    for (int k = 0; k < n; ++k) small += c.sample(rng) < 1.5e-3;
+    EXPECT_NEAR(double(small) / n, 8.0 / 9.0, 0.01);
+    // Sieve table: half the volume between 0.5 and 1 mm, half between 1 and 2 mm.
+    auto s = SizeDistribution::sieve({0.5e-3, 1e-3, 2e-3}, {0.0, 0.5, 1.0}, SizeDistribution::Basis::Volume);
+    std::vector<double> d;
+    for (int k = 0; k < 200000; ++k) d.push_back(s.sample(rng));
+    EXPECT_NEAR(volume_percentile(d, 0.5) / 1e-3, 1.0, 0.03);
+}
+
+TEST(DemPsd, FractionsNotSummingToOneAreRefused) {
+    try {
+        SizeDistribution::classes({1e-3, 2e-3}, {0.5, 0.6}, SizeDistribution::Basis::Volume);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("PSD fractions sum to 1.1, not 1"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(SizeDistribution::sieve({1e-3, 2e-3}, {0.0, 0.9}, SizeDistribution::Basis::Volume), InputError);
+    EXPECT_THROW(SizeDistribution::lognormal(1e-3, 0.5e-3, 2e-3, SizeDistribution::Basis::Volume), InputError);
+}
+
+TEST(DemInsert, ImpossibleVolumeFractionSaysHowFarItGot) {
+    System s;
+    const int a = s.add_species(grain("g"));
+    InsertRequest req;
+    req.region = geometry::make_box(Vec3(0, 0, 0), Vec3(10e-3, 10e-3, 10e-3));
+    req.volume_fraction = 0.6;  // above random sequential addition's jamming limit (≈ 0.38)
+    req.max_attempts = 300;
+    req.mix = {{a, 1.0, SizeDistribution::classes({1e-3}, {1.0}, SizeDistribution::Basis::Volume)}};
+    try {
+        insert_random(s, req);
+        FAIL();
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("insertion stopped at volume fraction"), std::string::npos) << m;
+        EXPECT_NE(m.find("of the requested 0.6"), std::string::npos) << m;
+    }
+}
+
+TEST(DemInsert, SpeciesMixedByVolume) {
+    System s;
+    const int a = s.add_species(grain("smp")), b = s.add_species(grain("caco3"));
+    InsertRequest req;
+    req.region = geometry::make_box(Vec3(0, 0, 0), Vec3(30e-3, 30e-3, 30e-3));
+    req.volume_fraction = 0.2;
+    req.mix = {{a, 0.3, SizeDistribution::classes({1.6e-3}, {1.0}, SizeDistribution::Basis::Volume)},
+               {b, 0.7, SizeDistribution::classes({0.4e-3, 0.8e-3}, {0.5, 0.5}, SizeDistribution::Basis::Volume)}};
+    auto rep = insert_random(s, req);
+    EXPECT_NEAR(rep.volume_fraction, 0.2, 0.01);
+    double va = 0, vb = 0;
+    for (std::size_t i = 0; i < s.particles().size(); ++i)
+        (s.particles().species[i] == a ? va : vb) += std::pow(s.particles().r[i], 3);
+    EXPECT_NEAR(va / (va + vb), 0.3, 0.01);
+}
+
+TEST(DemInject, StreamCarriesTheSetSolidsFlux) {
+    Params p;
+    p.gravity.setZero();
+    System s(p);
+    const int a = s.add_species(grain("g"));
+    InjectRequest r;
+    r.centre = Vec3(0, 0, 0), r.direction = Vec3(1, 0, 0), r.axis_u = Vec3(0, 1, 0);
+    r.half_u = r.half_v = 5e-3;
+    r.concentration = 0.05, r.speed = 0.5;
+    r.mix = {{a, 1.0, SizeDistribution::classes({0.5e-3}, {1.0}, SizeDistribution::Basis::Volume)}};
+    Injector inj(r);
+    double t = 0;
+    for (int k = 0; k < 100; ++k) {
+        inj.step(s);
+        s.advance(100, 1e-6);
+        t += 1e-4;
+    }
+    inj.step(s);
+    const double v = s.particles().size() * M_PI / 6 * std::pow(0.5e-3, 3);
+    const double expect = r.concentration * r.speed * inj.area() * s.time();
+    EXPECT_NEAR(v / expect, 1.0, 0.02);
+}
+
+TEST(DemExpansion, GrowsByTheTimeLawAfterActivation) {
+    Params p;
+    p.gravity.setZero();
+    System s(p);
+    Species g = grain("smp");
+    g.expansion.enabled = true;
+    g.expansion.ratio = 1.5;
+    g.expansion.activation_time = 1e-3;
+    g.expansion.law = Expansion::Law::Linear;
+    g.expansion.duration = 2e-3;
+    g.expansion.conserve_mass = true;
+    const int a = s.add_species(g);
+    s.add_particle(Vec3::Zero(), 1e-3, a);
+    const double m0 = s.particles().m[0];
+    s.advance(500, 1e-6);  // t = 0.5 ms: not active yet
+    EXPECT_EQ(s.particles().active[0], 0);
+    EXPECT_DOUBLE_EQ(s.particles().r[0], 1e-3);
+    s.advance(1500, 1e-6);  // t = 2 ms: halfway through the ramp
+    EXPECT_EQ(s.particles().active[0], 1);
+    EXPECT_NEAR(s.particles().r[0], 1.25e-3, 1e-8);
+    EXPECT_DOUBLE_EQ(s.particles().m[0], m0);  // mass kept: density falls
+    s.advance(3000, 1e-6);
+    EXPECT_NEAR(s.particles().r[0], 1.5e-3, 1e-12);
+
+    // Temperature activation through the coupling hook.
+    System s2(p);
+    g.expansion.trigger = Expansion::Trigger::Temperature;
+    g.expansion.activation_temperature = 422;
+    g.expansion.conserve_mass = false;
+    const int b = s2.add_species(g);
+    s2.add_particle(Vec3::Zero(), 1e-3, b);
+    s2.advance(100, 1e-6);
+    EXPECT_EQ(s2.particles().active[0], 0);
+    s2.temperature()[0] = 430;
+    s2.advance(2100, 1e-6);
+    EXPECT_EQ(s2.particles().active[0], 1);
+    EXPECT_GT(s2.particles().m[0], 1.5 * 2500 * 4.0 / 3.0 * M_PI * 1e-9);  // density kept: mass grew
+}

@@ -7,6 +7,7 @@
 #include "bridgelb/app/run_fluid.hpp"
 #include "bridgelb/app/setup.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/geometry/voxelise.hpp"
 
 namespace bridgelb::app {
 namespace {
@@ -42,6 +43,9 @@ int check_case_file(const std::string& file, const std::vector<std::string>& ove
     units::Converter conv(setup.converter_input);
     std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode")) << describe(setup, conv);
     conv.check_stability(setup.limits);
+    auto vox = geometry::voxelise(*setup.scene.fluid, setup.origin, conv.dx(), setup.nx, setup.ny, setup.nz);
+    std::cout << fmt::format("  fluid cells: {} of {} ({} wall links)\n", vox.fluid_cells,
+                             (long long)setup.nx * setup.ny * setup.nz, vox.links.size());
     if (auto map = mud_on_lattice(setup, conv)) std::cout << rheology::format(*map);
     std::cout << "check: ok\n";
     return 0;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "bridgelb/app/run_dem.hpp"
 #include "bridgelb/app/run_fluid.hpp"
 #include "bridgelb/app/setup.hpp"
 #include "bridgelb/core/error.hpp"
@@ -39,6 +40,7 @@ std::string prepare_out_dir(const config::Case& c, const std::string& requested)
 
 int check_case_file(const std::string& file, const std::vector<std::string>& overrides) {
     auto c = config::Case::load(file, overrides);
+    if (c.str("simulation.mode") == "dem") return check_dem_case(c);  // dry: no lattice
     auto setup = lattice_setup(c);
     units::Converter conv(setup.converter_input);
     std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode")) << describe(setup, conv);
@@ -54,6 +56,10 @@ int check_case_file(const std::string& file, const std::vector<std::string>& ove
 int run_case_file(const std::string& file, const std::vector<std::string>& overrides, RunOptions opt) {
     auto c = config::Case::load(file, overrides);
     const std::string mode = c.str("simulation.mode");
+    if (mode == "dem") {
+        opt.out_dir = prepare_out_dir(c, opt.out_dir);
+        return run_dem_case(c, opt);
+    }
     auto setup = lattice_setup(c);
     auto conv = checked_converter(setup);
     opt.out_dir = prepare_out_dir(c, opt.out_dir);

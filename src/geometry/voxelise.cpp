@@ -45,10 +45,16 @@ Voxels voxelise(const Shape& fluid, const Vec3& origin, double dx, int nx, int n
                 const Vec3 a = centre(x, y, z);
                 for (int d = 1; d < Q; ++d) {
                     const int X = x + cx[d], Y = y + cy[d], Z = z + cz[d];
-                    if (X < 0 || X >= nx || Y < 0 || Y >= ny || Z < 0 || Z >= nz) continue;
-                    if (v.flags[lin(X, Y, Z)] == lbm::kFluid) continue;
-                    // sdf(a) < 0 ≤ sdf(b): bisect for the crossing on [a, b].
                     const Vec3 b = centre(X, Y, Z);
+                    if (X < 0 || X >= nx || Y < 0 || Y >= ny || Z < 0 || Z >= nz) {
+                        // Outside the box: listed when the geometry is solid there, so that a
+                        // periodic face (where the fluid wraps onto a solid cell) gets the wall
+                        // distance too; other faces ignore these links.
+                        if (fluid.sdf(b) < 0.0) continue;
+                    } else if (v.flags[lin(X, Y, Z)] == lbm::kFluid) {
+                        continue;
+                    }
+                    // sdf(a) < 0 ≤ sdf(b): bisect for the crossing on [a, b].
                     double lo = 0.0, hi = 1.0;
                     for (int k = 0; k < bisection_steps; ++k) {
                         const double mid = 0.5 * (lo + hi);

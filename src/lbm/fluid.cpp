@@ -210,11 +210,14 @@ void Fluid<Real>::finalise() {
     auto solid = [&](const int m[3]) { return flag_[g_.linear(m[0], m[1], m[2])] != kFluid; };
 
     links_.clear();
+    mass_fix_.clear();
     for (int z = 0; z < g_.nz; ++z)
         for (int y = 0; y < g_.ny; ++y)
             for (int x = 0; x < g_.nx; ++x) {
                 if (flag_[g_.linear(x, y, z)] != kFluid) continue;
                 const std::int64_t xi = g_.index(x, y, z);
+                const std::size_t first_link = links_.size();
+                bool interpolated = false;
                 for (int i = 1; i < Q; ++i) {
                     const int nn[3] = {x - cx[i], y - cy[i], z - cz[i]};
                     int m[3] = {nn[0], nn[1], nn[2]};
@@ -241,6 +244,7 @@ void Fluid<Real>::finalise() {
                             continue;
                         }
                         const double q = it->second;
+                        interpolated = true;
                         if (q >= 0.5) {
                             links_.push_back({dst, bb_src, i * C + xi, 1.0 / (2 * q), (2 * q - 1) / (2 * q)});
                             continue;
@@ -270,6 +274,7 @@ void Fluid<Real>::finalise() {
                         links_.push_back({dst, i * C + g_.index(m[0], m[1], m[2]), 0, 1.0, 0.0});
                     }
                 }
+                if (interpolated) mass_fix_.push_back({xi, std::int64_t(first_link), std::int64_t(links_.size())});
             }
     for (auto& l : links_)
         if (l.cb == 0.0) l.b = l.a;
@@ -327,6 +332,21 @@ void Fluid<Real>::apply_boundaries() {
     }
     const Link* L = links_.data();
     const std::int64_t nl = std::int64_t(links_.size());
+    if (bouzidi_mass_fix_) {
+        // Interpolated bounce-back returns a little more or less than the mass that left the
+        // cell (defect = value − f*_ī(x), and a = f*_ī(x) for these links); give the defect back
+        // through the cell's rest population, which carries no momentum and streams nowhere.
+        const MassFix* M = mass_fix_.data();
+        const std::int64_t nm = std::int64_t(mass_fix_.size());
+#pragma omp parallel for schedule(static) if (nm > 4096)
+        for (std::int64_t k = 0; k < nm; ++k) {
+            double defect = 0;
+            for (std::int64_t j = M[k].begin; j < M[k].end; ++j)
+                if (L[j].a != L[j].b || L[j].ca != 1.0)
+                    defect += (L[j].ca - 1.0) * double(s[L[j].a]) + L[j].cb * double(s[L[j].b]);
+            s[M[k].cell] = Real(double(s[M[k].cell]) - defect);
+        }
+    }
 #pragma omp parallel for schedule(static) if (nl > 16384)
     for (std::int64_t k = 0; k < nl; ++k)
         s[L[k].dst] = Real(L[k].ca * double(s[L[k].a]) + L[k].cb * double(s[L[k].b]));

@@ -16,12 +16,14 @@ namespace bridgelb::geometry {
 struct Voxels {
     int nx = 0, ny = 0, nz = 0;
     std::vector<std::uint8_t> flags;     ///< nx·ny·nz, x fastest; lbm::kFluid or lbm::kSolid
-    std::vector<lbm::WallLink> links;    ///< every fluid→solid link inside the box
+    std::vector<lbm::WallLink> links;    ///< every fluid→solid link (see voxelise())
     std::int64_t fluid_cells = 0;
 };
 
 /// Throws bridgelb::InputError when no cell centre lies inside the shape (no fluid cell).
-/// Links that leave the box are not listed: the box faces carry their own conditions.
+/// Links that leave the box are listed when the shape is solid at the outside cell centre: the
+/// fluid uses them across periodic faces (where it wraps onto a solid cell) and ignores them at
+/// other faces, which carry their own conditions.
 /// `bisection_steps` halvings of the link give q to within 2^-steps of the link length.
 Voxels voxelise(const Shape& fluid, const Vec3& origin, double dx, int nx, int ny, int nz,
                 int bisection_steps = 40);

@@ -99,6 +99,10 @@ public:
     /// bounce-back.
     void set_wall_links(std::span<const WallLink> links);
     std::int64_t fluid_cells() const;
+    /// Interpolated bounce-back does not conserve mass exactly (Bouzidi et al. 2001); with this
+    /// on (default) each cell's defect is returned through its rest population, so a closed or
+    /// periodic domain keeps its mass to round-off. Momentum is untouched.
+    void set_bouzidi_mass_correction(bool on) { bouzidi_mass_fix_ = on; }
 
     // ---- state --------------------------------------------------------------------------
     /// Equilibrium at (ρ, u) everywhere (u is the physical, half-force-corrected velocity).
@@ -147,6 +151,9 @@ private:
         std::int64_t dst, a, b;
         double ca, cb;
     };
+    struct MassFix {  // the interpolated links [begin, end) of the cell whose rest slot is `cell`
+        std::int64_t cell, begin, end;
+    };
     struct FaceCell {
         std::int64_t ghost, inner;  // padded indices
         std::int64_t prof;          // index into the face profile (cells), or −1
@@ -175,6 +182,8 @@ private:
     std::vector<Run> runs_;
     std::vector<std::int64_t> run_cells_prefix_;  // cells before run r
     std::vector<Link> links_;
+    std::vector<MassFix> mass_fix_;
+    bool bouzidi_mass_fix_ = true;
     std::array<std::vector<FaceCell>, 6> face_cells_;
     std::array<FaceCondition, 6> faces_;
     std::vector<WallLink> wall_links_;

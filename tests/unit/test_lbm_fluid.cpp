@@ -1,0 +1,291 @@
+// lbm::Fluid: conservation, forcing, the local-viscosity path, faces, diagnostics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/lbm/fluid.hpp"
+#include "bridgelb/lbm/steady.hpp"
+
+using namespace bridgelb;
+using namespace bridgelb::lbm;
+
+namespace {
+// Shear wave u_x = U sin(k y) in a periodic box (interior arrays: x fastest).
+template <class Real = double>
+void shear_wave(Fluid<Real>& fl, double U) {
+    const double k = 2 * std::numbers::pi / fl.ny();
+    fl.initialise([&](int, int y, int, double& rho, std::array<double, 3>& u) {
+        rho = 1.0;
+        u = {U * std::sin(k * (y + 0.5)), 0.0, 0.0};
+    });
+}
+
+void slit_walls(Fluid<>& fl) {
+    fl.set_face(y_lo, FaceCondition::wall());
+    fl.set_face(y_hi, FaceCondition::wall());
+}
+
+// Counts every cell as "too viscous": ν(γ̇) above nu_max.
+struct TooViscous {
+    static constexpr bool kLocal = true;
+    double nu_min = 0.01, nu_max = 0.1, shear_rate_floor = 1e-9;
+    double nu(double) const { return 1.0; }
+};
+}  // namespace
+
+TEST(LbmFluid, RestStateStaysAtRest) {
+    Fluid<> fl(8, 6, 5);
+    fl.initialise(1.0, {0, 0, 0});
+    for (int t = 0; t < 20; ++t) fl.step();
+    EXPECT_NEAR(fl.total_mass(), 8 * 6 * 5, 240 * 1e-13);  // round-off of Σw = 1 per cell
+    EXPECT_LT(fl.max_speed().value, 1e-15);
+}
+
+TEST(LbmFluid, UniformFlowIsPreservedInPeriodicBox) {
+    Fluid<> fl(6, 7, 8);
+    fl.initialise(1.0, {0.05, -0.02, 0.01});
+    for (int t = 0; t < 30; ++t) fl.step();
+    const auto u = fl.velocity(3, 2, 5);
+    EXPECT_NEAR(u[0], 0.05, 1e-14);
+    EXPECT_NEAR(u[1], -0.02, 1e-14);
+    EXPECT_NEAR(u[2], 0.01, 1e-14);
+}
+
+TEST(LbmFluid, BodyForceAddsMomentumExactly) {
+    // Periodic box: d(Σρu)/dt = N F, with the half-force-corrected velocity.
+    Fluid<> fl(5, 4, 3);
+    const std::array<double, 3> F{1e-5, -2e-5, 3e-6};
+    fl.set_body_force(F);
+    fl.initialise(1.0, {0, 0, 0});
+    for (int t = 0; t < 10; ++t) fl.step();
+    const auto p = fl.total_momentum();
+    // initialise() sets u(t=0) = 0; after 10 steps the fields are those of t = 10: u = 10 F/ρ.
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(p[a], 60 * 10 * F[a], 1e-11 * std::abs(60 * 10 * F[a])) << a;
+}
+
+TEST(LbmFluid, ForceFieldEqualsBodyForce) {
+    Fluid<> a(1, 12, 1), b(1, 12, 1);
+    slit_walls(a);
+    slit_walls(b);
+    a.set_body_force({1e-5, 0, 0});
+    b.enable_force_field();
+    auto F = b.force_field();
+    ASSERT_EQ(F.size(), 36u);
+    for (int i = 0; i < 12; ++i) F[3 * i] = 1e-5;
+    a.initialise(1.0, {0, 0, 0});
+    b.initialise(1.0, {0, 0, 0});
+    for (int t = 0; t < 200; ++t) a.step(), b.step();
+    for (int y = 0; y < 12; ++y) EXPECT_DOUBLE_EQ(a.velocity(0, y, 0)[0], b.velocity(0, y, 0)[0]);
+}
+
+TEST(LbmFluid, LocalConstantPolicyMatchesNewtonian) {
+    for (auto kind : {CollisionKind::trt, CollisionKind::bgk}) {
+        Fluid<> a(16, 24, 4), b(16, 24, 4);
+        for (auto* f : {&a, &b}) {
+            f->set_viscosity(0.07);
+            f->set_collision(kind);
+            f->set_body_force({2e-6, 0, 1e-6});
+            slit_walls(*f);
+            f->set_solid(5, 10, 2);
+            shear_wave(*f, 0.02);
+        }
+        LocalConstant pol;
+        pol.nu_value = 0.07;
+        for (int t = 0; t < 50; ++t) {
+            a.step();
+            const auto st = b.step(pol);
+            EXPECT_EQ(st.clamped_low + st.clamped_high, 0);
+        }
+        double diff = 0;
+        for (int z = 0; z < 4; ++z)
+            for (int y = 0; y < 24; ++y)
+                for (int x = 0; x < 16; ++x) {
+                    if (!a.is_fluid(x, y, z)) continue;
+                    for (int q = 0; q < d3q19::Q; ++q)
+                        diff = std::max(diff, std::abs(a.population(q, x, y, z) - b.population(q, x, y, z)));
+                }
+        EXPECT_LT(diff, 1e-15);
+    }
+}
+
+TEST(LbmFluid, ShearRateFromNonEquilibriumMatchesShearWave) {
+    // u_x = U e^{−νk²t} sin(k y): γ̇ = |∂u_x/∂y| = U e^{−νk²t} k |cos(k y)|.
+    const int ny = 64;
+    Fluid<> fl(2, ny, 2);
+    const double nu = 0.1, U = 0.01, k = 2 * std::numbers::pi / ny;
+    fl.set_viscosity(nu);
+    shear_wave(fl, U);
+    LocalConstant pol;
+    pol.nu_value = nu;
+    for (int t = 0; t < 100; ++t) fl.step(pol);
+    std::vector<double> gam(std::size_t(2 * ny * 2)), vel(std::size_t(3 * 2 * ny * 2));
+    fl.fill_shear_rate(gam);
+    fl.fill_velocity(vel);
+    // Amplitude from the simulated velocity itself, so only the strain-rate formula is tested.
+    double amp = 0;
+    for (int y = 0; y < ny; ++y) amp += vel[3 * (2 * y)] * std::sin(k * (y + 0.5)) * 2.0 / ny;
+    double err = 0;
+    for (int y = 0; y < ny; ++y) {
+        const double ref = amp * k * std::abs(std::cos(k * (y + 0.5)));
+        err = std::max(err, std::abs(gam[std::size_t(2 * y)] - ref));
+    }
+    EXPECT_LT(err, 0.01 * amp * k);
+}
+
+TEST(LbmFluid, ShearRateIncludesForceCorrectionInPoiseuille) {
+    // Steady slit flow u = g/(2ν) s (H − s): γ̇ = g/ν |H/2 − s|, s from the wall at y = −½.
+    const int H = 16;
+    const double nu = 0.1, g = 1e-5;
+    Fluid<> fl(1, H, 1);
+    fl.set_viscosity(nu);
+    fl.set_body_force({g, 0, 0});
+    slit_walls(fl);
+    LocalConstant pol;
+    pol.nu_value = nu;
+    run_to_steady(fl, 1e-12, 100000, 1000, pol);
+    std::vector<double> gam(H);
+    fl.fill_shear_rate(gam);
+    for (int y = 0; y < H; ++y) {
+        const double s = y + 0.5, ref = g / nu * std::abs(H / 2.0 - s);
+        EXPECT_NEAR(gam[y], ref, 0.02 * g / nu * H / 2) << y;
+    }
+}
+
+TEST(LbmFluid, ClampedCellsAreCounted) {
+    Fluid<> fl(4, 4, 4);
+    fl.set_solid(1, 1, 1);
+    fl.initialise(1.0, {0, 0, 0});
+    const auto st = fl.step(TooViscous{});
+    EXPECT_EQ(st.clamped_high, 63);
+    EXPECT_EQ(st.clamped_low, 0);
+    std::vector<double> nu(64);
+    fl.fill_viscosity(nu);
+    EXPECT_DOUBLE_EQ(nu[0], 0.1);
+    EXPECT_DOUBLE_EQ(nu[1 + 4 * (1 + 4)], 0.0);  // the solid cell
+}
+
+TEST(LbmFluid, HealthCheckNamesTheBadCell) {
+    Fluid<> fl(6, 5, 4);
+    fl.initialise([](int x, int y, int z, double& rho, std::array<double, 3>& u) {
+        rho = 1.0;
+        u = {0, 0, 0};
+        if (x == 4 && y == 2 && z == 3) u[1] = 0.4;
+        if (x == 2 && y == 3 && z == 3) rho = std::numeric_limits<double>::quiet_NaN();
+    });
+    auto h = fl.check_health(0.3);
+    EXPECT_FALSE(h.ok);
+    EXPECT_EQ(h.cell, (std::array<int, 3>{2, 3, 3}));  // non-finite beats fast
+    EXPECT_NE(h.what.find("non-finite"), std::string::npos);
+
+    Fluid<> g(6, 5, 4);
+    g.initialise([](int x, int y, int z, double& rho, std::array<double, 3>& u) {
+        rho = 1.0;
+        u = {0, (x == 4 && y == 2 && z == 3) ? 0.4 : 0.0, 0};
+    });
+    h = g.check_health(0.3);
+    EXPECT_FALSE(h.ok);
+    EXPECT_EQ(h.cell, (std::array<int, 3>{4, 2, 3}));
+    EXPECT_NEAR(h.value, 0.4, 1e-12);
+    const auto m = g.max_speed();
+    EXPECT_EQ(m.cell, (std::array<int, 3>{4, 2, 3}));
+    EXPECT_TRUE(Fluid<>(3, 3, 3).check_health().ok);
+}
+
+TEST(LbmFluid, HalfPeriodicAxisIsAnInputError) {
+    Fluid<> fl(4, 4, 4);
+    fl.set_face(x_lo, FaceCondition::pressure(1.0));
+    EXPECT_THROW(fl.step(), InputError);
+}
+
+TEST(LbmFluid, DevelopedInletProfileIsCarriedThrough) {
+    // Velocity inlet with the Poiseuille parabola, pressure outlet, walls as wall faces.
+    const int nx = 30, H = 12;
+    const double nu = 0.1, umax = 0.005;
+    Fluid<> fl(nx, H, 1);
+    fl.set_viscosity(nu);
+    slit_walls(fl);
+    std::vector<double> prof(3 * H);
+    auto ua = [&](int y) { const double s = y + 0.5; return 4 * umax * s * (H - s) / (H * H); };
+    for (int y = 0; y < H; ++y) prof[3 * y] = ua(y);
+    fl.set_face(x_lo, FaceCondition::velocity_profile(prof));
+    fl.set_face(x_hi, FaceCondition::pressure(1.0));
+    fl.initialise(1.0, {0, 0, 0});
+    const auto st = run_to_steady(fl, 1e-10, 100000, 500);
+    EXPECT_TRUE(st.converged);
+    // Steady state: the mass flux is the same through every plane.
+    const double m0 = fl.mass_flux(0, 0);
+    for (int x = 1; x < nx; ++x) EXPECT_NEAR(fl.mass_flux(0, x), m0, 1e-6 * m0) << x;
+    // The shape stays the parabola (normalised by the centre-line value: exact for developed flow).
+    for (int x : {nx / 2, nx - 1})
+        for (int y = 0; y < H; ++y) {
+            const double shape = fl.velocity(x, y, 0)[0] / fl.velocity(x, H / 2, 0)[0];
+            EXPECT_NEAR(shape, ua(y) / ua(H / 2), 1e-3) << x << " " << y;
+        }
+    // The non-equilibrium-extrapolation inlet delivers slightly less than the imposed flux: a
+    // τ-dependent error measured at 0.8% here (ν = 0.1) and 2.6% at ν = 0.5, documented in
+    // docs/validation/fluid.md; this bound guards against it growing.
+    double q_in = 0;
+    for (int y = 0; y < H; ++y) q_in += ua(y);
+    EXPECT_NEAR(m0, q_in, 0.01 * q_in);
+}
+
+TEST(LbmFluid, PressurePlanesStayStableWithBackflow) {
+    // Drive the slit one way, then reverse the two densities: the flow must turn round through
+    // the planes (backflow at the former outlet) and settle on the reversed analytic flux.
+    const int nx = 32, H = 10;
+    const double nu = 0.1, drho = 2e-3;
+    Fluid<> fl(nx, H, 1);
+    fl.set_viscosity(nu);
+    slit_walls(fl);
+    fl.set_face(x_lo, FaceCondition::pressure(1 + drho / 2));
+    fl.set_face(x_hi, FaceCondition::pressure(1 - drho / 2));
+    fl.initialise(1.0, {0, 0, 0});
+    run_to_steady(fl, 1e-9, 100000, 500);
+    const double m_fwd = fl.mass_flux(0, nx / 2);
+    fl.set_face(x_lo, FaceCondition::pressure(1 - drho / 2));
+    fl.set_face(x_hi, FaceCondition::pressure(1 + drho / 2));
+    const auto st = run_to_steady(fl, 1e-9, 100000, 500);
+    EXPECT_TRUE(st.converged);
+    EXPECT_TRUE(fl.check_health().ok);
+    const double ref = H * H * H * (drho / 3.0) / (12 * nu * (nx + 1));
+    EXPECT_NEAR(m_fwd, ref, 0.01 * ref);
+    EXPECT_NEAR(fl.mass_flux(0, nx / 2), -ref, 0.01 * ref);
+}
+
+TEST(LbmFluid, FloatStorageSolvesPoiseuille) {
+    const int H = 16;
+    const double nu = 0.1, g = 1e-5;
+    Fluid<float> fl(1, H, 1);
+    fl.set_viscosity(nu);
+    fl.set_body_force({g, 0, 0});
+    fl.set_face(y_lo, FaceCondition::wall());
+    fl.set_face(y_hi, FaceCondition::wall());
+    fl.initialise(1.0, {0, 0, 0});
+    for (int t = 0; t < 8000; ++t) fl.step();
+    for (int y = 0; y < H; ++y) {
+        const double s = y + 0.5, ua = g / (2 * nu) * s * (H - s);
+        EXPECT_NEAR(fl.velocity(0, y, 0)[0], ua, 1e-3 * g / (2 * nu) * H * H / 4);
+    }
+}
+
+TEST(LbmFluid, FillArraysHaveInteriorLayout) {
+    Fluid<> fl(3, 2, 2);
+    fl.set_solid(2, 1, 1);
+    fl.initialise([](int x, int y, int z, double& rho, std::array<double, 3>& u) {
+        rho = 1.0 + 0.01 * (x + 3 * (y + 2 * z));
+        u = {0.001 * x, 0.002 * y, 0.003 * z};
+    });
+    std::vector<double> rho(12), u(36);
+    std::vector<std::uint8_t> flags(12);
+    fl.fill_density(rho);
+    fl.fill_velocity(u);
+    fl.fill_flags(flags);
+    EXPECT_NEAR(rho[1 + 3 * (1 + 2 * 0)], 1.04, 1e-14);
+    EXPECT_NEAR(u[3 * (1 + 3 * (1 + 2 * 1)) + 2], 0.003, 1e-14);
+    EXPECT_EQ(flags[2 + 3 * (1 + 2 * 1)], kSolid);
+    EXPECT_EQ(flags[0], kFluid);
+    EXPECT_THROW(fl.fill_density(std::span<double>(rho.data(), 5)), InputError);
+}

@@ -4,21 +4,21 @@
 
 #include "bridgelb/app/developed_profile.hpp"
 
-// A slot of h cells between walls half a cell outside: the exact discrete solution of the
-// 5-point problem with mirror ghosts is the parabola u ∝ y(h − y) at cell centres (the
-// Laplacian of a quadratic is exact), so max/mean = 1.5 to round-off.
-TEST(DevelopedProfile, SlotIsPlanePoiseuille) {
-    const int na = 1, nb = 16;
-    std::vector<std::uint8_t> fluid(nb, 1);
+// A wide duct (200 × 16 cells) behaves as a slot away from its short sides. With mirror ghosts
+// (u_ghost = −u) the discrete slot solution of u_{j+1} − 2u_j + u_{j−1} = −1 is the quadratic
+// u_j = A − (j − c)²/2, c = (h − 1)/2, A = ((c + 1)² + c²)/4 from the ghost condition (its zero
+// lies within 1/(8(c + ½)) cells of the halfway wall). The centre column must have that shape.
+TEST(DevelopedProfile, WideDuctCentreIsTheDiscreteSlotSolution) {
+    const int na = 200, nb = 16;
+    std::vector<std::uint8_t> fluid(na * nb, 1);
     auto u = bridgelb::app::developed_profile(fluid, na, nb, 1.0);
-    double mx = *std::max_element(u.begin(), u.end());
-    // Discrete: u_j ∝ (j+½)(h − j − ½); mean over cells = (h² − ... )/6: compute exactly.
-    double s = 0, m = 0;
+    const double c = (nb - 1) / 2.0, A = ((c + 1) * (c + 1) + c * c) / 4;
+    const int mid = na / 2;
+    const double centre = u[mid + na * (nb / 2)];
     for (int j = 0; j < nb; ++j) {
-        double y = j + 0.5, v = y * (nb - y);
-        s += v, m = std::max(m, v);
+        const double exact = (A - (j - c) * (j - c) / 2) / (A - 0.25 / 2);  // ÷ value at j = nb/2
+        EXPECT_NEAR(u[mid + na * j] / centre, exact, 1e-6) << j;
     }
-    EXPECT_NEAR(mx, m / (s / nb), 1e-6);
 }
 
 TEST(DevelopedProfile, MeanIsExact) {

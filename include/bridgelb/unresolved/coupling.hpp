@@ -1,0 +1,80 @@
+#pragma once
+// Unresolved CFD-DEM exchange in lattice units (DESIGN §6; the reference study's Eqs. 7–15,
+// after Zhou et al. 2010, J. Fluid Mech. 661:482, "model B" form of Eq. 14).
+//
+// Per step, before the fluid:
+//   1. kernel weights W_ic of every grain (smoothing.hpp), void fraction
+//      ε_c = clamp(1 − Σ_i V_i W_ic, eps_min, eps_max);
+//   2. at each grain, from the last fluid step: ε_i, interstitial u_i = Σ W U/ε, ∇p, ∇·τ and
+//      the apparent viscosity ν_i (so the drag Re uses the local viscosity of any rheology);
+//   3. explicit forces of Eq. 7: pressure gradient −V_i ∇p (∇p = c_s²∇ρ + the imposed mean
+//      gradient) and viscous V_i ∇·τ, with ∇·τ ≈ ρν∇²U;
+//   4. drag β_i from the law (f_d = β_i (u − v)), made implicit for the grain by backward
+//      Euler over the fluid step: β'_i = β_i/(1 + β_i Δt/m_i), ṽ_i = v_i + Δt G_i/m_i
+//      (G_i the other known forces), so grains far lighter than β Δt stay stable;
+//   5. spread to the fluid: K_c = Σ W β', M_c = Σ W β' ṽ, F_c = −Σ W (f_∇p + f_∇τ).
+// The fluid step then applies F_c + M_c − K_c U_c/ε_c (implicit in U_c). After it, the grain
+// gets f_d,i = Σ_c W_ic β'_i (U_c/ε_c − ṽ_i) = β'_i (ū_i − ṽ_i): summed over grains this is
+// exactly minus the drag the fluid received, so what the grains gain the fluid loses, to
+// round-off (checked each step in debug builds, and by tests).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bridgelb/core/vec3.hpp"
+#include "bridgelb/unresolved/drag_law.hpp"
+#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/unresolved/smoothing.hpp"
+
+namespace bridgelb::unresolved {
+
+struct CouplingOptions {
+    DragLaw law = DragLaw::DiFelice;
+    double kernel_width = 3.0;   ///< support width of the kernel, cells (≥ 1)
+    double eps_min = 0.3;        ///< void-fraction clamp (documented in docs/theory/unresolved.md)
+    double eps_max = 1.0;
+    bool pressure_force = true;  ///< f_∇p of Eq. 7
+    bool viscous_force = true;   ///< f_∇·τ of Eq. 7
+};
+
+/// Throws InputError when the width is below one cell or the clamp is outside (0, 1].
+void validate(const CouplingOptions& o);
+
+/// Grains in lattice units (positions in cells, cell (i,j,k) spanning [i, i+1)).
+struct GrainsView {
+    std::span<const Vec3> x, v;
+    std::span<const double> d, m;          ///< diameter, mass (lattice)
+    std::span<const std::uint8_t> fixed;   ///< empty: none fixed
+    std::span<const Vec3> other;           ///< other known forces (gravity), or empty
+};
+
+class Coupling {
+public:
+    explicit Coupling(CouplingOptions o = {});
+    const CouplingOptions& options() const { return o_; }
+
+    /// Steps 1–5 above; grad_p_mean is the imposed mean pressure gradient (lattice force
+    /// density) that the caller also applies to the fluid as a body force −grad_p_mean.
+    void before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& grad_p_mean = Vec3::Zero());
+    /// Total hydrodynamic force (drag + pressure gradient + viscous) on each grain, lattice.
+    void after_fluid(const PorousFluid& fl, std::span<Vec3> force);
+
+    // Diagnostics of the last exchange (lattice units).
+    Vec3 fluid_exchange() const { return fluid_ex_; }   ///< Σ_c of the coupling forces on the fluid
+    Vec3 grain_exchange() const { return grain_ex_; }   ///< Σ_i of the forces on the grains
+    const std::vector<double>& grain_eps() const { return eps_i_; }
+    const std::vector<double>& grain_reynolds() const { return re_i_; }
+    const std::vector<Vec3>& grain_fluid_velocity() const { return ub_i_; }  ///< ū_i (after fluid)
+    const std::vector<Vec3>& grain_drag() const { return fd_i_; }
+
+private:
+    CouplingOptions o_;
+    std::vector<Weight> w_;
+    std::vector<std::int64_t> start_;
+    std::vector<double> beta_, eps_i_, re_i_, solid_frac_, gradrho_, lapu_;
+    std::vector<Vec3> vt_, fexp_, ub_i_, fd_i_;
+    Vec3 fluid_ex_ = Vec3::Zero(), grain_ex_ = Vec3::Zero();
+};
+
+}  // namespace bridgelb::unresolved

@@ -1,0 +1,199 @@
+#include "bridgelb/unresolved/coupling.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+#include "bridgelb/core/error.hpp"
+
+namespace bridgelb::unresolved {
+
+void validate(const CouplingOptions& o) {
+    if (!(o.kernel_width >= 1.0))
+        throw InputError(fmt::format(
+            "unresolved.kernel_width is {:g} cells, below one lattice spacing dx: the smoothing kernel "
+            "must span at least one cell (use >= dx, default max(3 dx, 2 d))",
+            o.kernel_width));
+    if (!(o.eps_min > 0 && o.eps_min <= 1) || !(o.eps_max > 0 && o.eps_max <= 1))
+        throw InputError(fmt::format(
+            "unresolved void-fraction clamp [{:g}, {:g}] is outside (0, 1]: both bounds must lie in (0, 1]",
+            o.eps_min, o.eps_max));
+    if (o.eps_min > o.eps_max)
+        throw InputError(fmt::format("unresolved void-fraction clamp: min {:g} > max {:g}", o.eps_min, o.eps_max));
+}
+
+Coupling::Coupling(CouplingOptions o) : o_(o) { validate(o_); }
+
+namespace {
+// Central difference along axis a with periodic wrap, or one-sided at walls/solids.
+struct Stencil {
+    int n[3];
+    std::array<bool, 3> per;
+    std::span<const std::uint8_t> solid;
+    std::int64_t lin(int x, int y, int z) const { return (std::int64_t(z) * n[1] + y) * n[0] + x; }
+    // neighbour index along axis a, direction s; −1 when outside a wall or solid
+    std::int64_t nb(int x, int y, int z, int a, int s) const {
+        int c[3] = {x, y, z};
+        c[a] += s;
+        if (c[a] < 0 || c[a] >= n[a]) {
+            if (!per[a]) return -1;
+            c[a] = (c[a] + n[a]) % n[a];
+        }
+        const auto l = lin(c[0], c[1], c[2]);
+        return solid.empty() || !solid[l] ? l : -1;
+    }
+};
+}  // namespace
+
+void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& grad_p_mean) {
+    const std::size_t N = g.x.size();
+    const std::int64_t C = fl.cells();
+    KernelDomain dom{fl.nx(), fl.ny(), fl.nz(), fl.periodic(), fl.solid()};
+    // 1. weights
+    w_.clear();
+    start_.assign(N + 1, 0);
+    for (std::size_t i = 0; i < N; ++i) {
+        start_[i] = std::int64_t(w_.size());
+        kernel_weights(dom, {g.x[i][0], g.x[i][1], g.x[i][2]}, o_.kernel_width, w_);
+    }
+    start_[N] = std::int64_t(w_.size());
+    // void fraction
+    solid_frac_.assign(std::size_t(C), 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+        const double vp = std::numbers::pi / 6.0 * g.d[i] * g.d[i] * g.d[i];
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) solid_frac_[w_[k].cell] += vp * w_[k].w;
+    }
+    auto& eps = fl.eps();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t c = 0; c < C; ++c) eps[c] = std::clamp(1.0 - solid_frac_[c], o_.eps_min, o_.eps_max);
+
+    // 2. fields of the last fluid step: ∇ρ and ∇²U
+    const auto& rho = fl.density();
+    const auto& U = fl.velocity();
+    Stencil st{{fl.nx(), fl.ny(), fl.nz()}, fl.periodic(), fl.solid()};
+    gradrho_.assign(3 * std::size_t(C), 0.0);
+    lapu_.assign(3 * std::size_t(C), 0.0);
+    const bool need_p = o_.pressure_force, need_v = o_.viscous_force;
+    if (need_p || need_v) {
+#pragma omp parallel for collapse(2) schedule(static)
+        for (int z = 0; z < fl.nz(); ++z)
+            for (int y = 0; y < fl.ny(); ++y)
+                for (int x = 0; x < fl.nx(); ++x) {
+                    const auto l = st.lin(x, y, z);
+                    if (!st.solid.empty() && st.solid[l]) continue;
+                    for (int a = 0; a < 3; ++a) {
+                        const auto p = st.nb(x, y, z, a, +1), m = st.nb(x, y, z, a, -1);
+                        if (need_p) {
+                            if (p >= 0 && m >= 0) gradrho_[3 * l + a] = 0.5 * (rho[p] - rho[m]);
+                            else if (p >= 0) gradrho_[3 * l + a] = rho[p] - rho[l];
+                            else if (m >= 0) gradrho_[3 * l + a] = rho[l] - rho[m];
+                        }
+                        if (need_v) {
+                            for (int b = 0; b < 3; ++b) {
+                                // a wall/solid neighbour has U = 0 (no slip)
+                                const double up = p >= 0 ? U[3 * p + b] : 0.0, um = m >= 0 ? U[3 * m + b] : 0.0;
+                                lapu_[3 * l + b] += up + um - 2.0 * U[3 * l + b];
+                            }
+                        }
+                    }
+                }
+    }
+    // 3–4. per grain
+    beta_.assign(N, 0.0), eps_i_.assign(N, 1.0), re_i_.assign(N, 0.0);
+    vt_.assign(N, Vec3::Zero()), fexp_.assign(N, Vec3::Zero());
+    ub_i_.assign(N, Vec3::Zero()), fd_i_.assign(N, Vec3::Zero());
+    const double cs2 = 1.0 / 3.0;
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        double e = 0, nu = 0;
+        Vec3 u = Vec3::Zero(), gp = Vec3::Zero(), lu = Vec3::Zero();
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+            const auto c = w_[k].cell;
+            const double wt = w_[k].w;
+            e += wt * eps[c];
+            nu += wt * fl.nu_at(c);
+            for (int a = 0; a < 3; ++a) {
+                u[a] += wt * U[3 * c + a] / eps[c];
+                gp[a] += wt * gradrho_[3 * c + a];
+                lu[a] += wt * lapu_[3 * c + a];
+            }
+        }
+        const double d = g.d[i], vp = std::numbers::pi / 6.0 * d * d * d;
+        Vec3 f = Vec3::Zero();
+        if (o_.pressure_force) f -= vp * (cs2 * gp + grad_p_mean);
+        if (o_.viscous_force) f += vp * nu * lu;  // ρ = 1 (lattice reference density)
+        fexp_[i] = f;
+        const double slip = (u - g.v[i]).norm();
+        const double b = drag_coefficient(o_.law, d, e, slip, 1.0, nu);
+        eps_i_[i] = e;
+        re_i_[i] = d * e * slip / nu;
+        const bool fixed = !g.fixed.empty() && g.fixed[i];
+        if (fixed) {
+            beta_[i] = b, vt_[i] = g.v[i];
+        } else {
+            const double m = g.m[i];
+            beta_[i] = b / (1.0 + b / m);
+            Vec3 G = f;
+            if (!g.other.empty()) G += g.other[i];
+            vt_[i] = g.v[i] + G / m;
+        }
+    }
+    // 5. spread
+    auto& K = fl.drag_K();
+    auto& M = fl.drag_M();
+    auto& Fe = fl.force();
+    std::fill(K.begin(), K.end(), 0.0);
+    std::fill(M.begin(), M.end(), 0.0);
+    std::fill(Fe.begin(), Fe.end(), 0.0);
+    for (std::size_t i = 0; i < N; ++i)
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+            const auto c = w_[k].cell;
+            const double wt = w_[k].w;
+            K[c] += wt * beta_[i];
+            for (int a = 0; a < 3; ++a) {
+                M[3 * c + a] += wt * beta_[i] * vt_[i][a];
+                Fe[3 * c + a] -= wt * fexp_[i][a];
+            }
+        }
+}
+
+void Coupling::after_fluid(const PorousFluid& fl, std::span<Vec3> force) {
+    const std::size_t N = force.size();
+    const auto& U = fl.velocity();
+    const auto& eps = fl.eps();
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        Vec3 u = Vec3::Zero();
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+            const auto c = w_[k].cell;
+            for (int a = 0; a < 3; ++a) u[a] += w_[k].w * U[3 * c + a] / eps[c];
+        }
+        ub_i_[i] = u;
+        fd_i_[i] = beta_[i] * (u - vt_[i]);
+        force[i] = fd_i_[i] + fexp_[i];
+    }
+    // Bookkeeping: the coupling part of the force the fluid received, Σ_c (Fe + M − K U/ε).
+    Vec3 fx = Vec3::Zero(), gx = Vec3::Zero();
+    const auto& K = fl.drag_K();
+    const auto& M = fl.drag_M();
+    const auto& Fe = fl.force();
+    for (std::int64_t c = 0; c < fl.cells(); ++c) {
+        if (K[c] == 0 && Fe[3 * c] == 0 && Fe[3 * c + 1] == 0 && Fe[3 * c + 2] == 0) continue;
+        for (int a = 0; a < 3; ++a) fx[a] += Fe[3 * c + a] + M[3 * c + a] - K[c] * U[3 * c + a] / eps[c];
+    }
+    for (std::size_t i = 0; i < N; ++i) gx += force[i];
+    fluid_ex_ = fx, grain_ex_ = gx;
+#ifndef NDEBUG
+    {
+        double scale = 0;
+        for (std::size_t i = 0; i < N; ++i) scale += force[i].norm();
+        assert((fx + gx).norm() <= 1e-9 * std::max(scale, 1e-300) + 1e-300 &&
+               "unresolved coupling: grains and fluid exchange unequal momentum");
+    }
+#endif
+}
+
+}  // namespace bridgelb::unresolved

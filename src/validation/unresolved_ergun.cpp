@@ -1,0 +1,111 @@
+// ergun / ergun-difelice: the fixed bed of REFERENCE.md §4.3 (CFDEM ErgunTestMPI parameters:
+// d_p = 1 mm, ε = 0.451335, ν = 1.5e-4 m²/s, ρ_f = 10 kg/m³, L = 0.0156 m). A periodic column
+// of fixed grains (one per cell, jittered by ±0.15 dx, so the void fraction and the flow are not
+// uniform), driven by a mean pressure gradient G; the superficial velocity U is measured and
+// the imposed ΔP = G L compared with Ergun's ΔP(U), for U ≈ 0.002, 0.005, 0.01 m/s.
+//   ergun          — drag law gidaspow (Ergun-based below ε = 0.8): solver check, 10%.
+//   ergun-difelice — the default law, Di Felice: what the reference study's model gives, 10%.
+// The fluidised-bed plateau (free grains above U_mf ≈ 0.0145 m/s levelling at the bed weight
+// ≈ 167 Pa) needs a distributor and a velocity inlet that the porous fluid does not yet have;
+// it is not implemented (docs/validation/unresolved.md).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "bridgelb/units/converter.hpp"
+#include "bridgelb/unresolved/coupling.hpp"
+#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/validation/registry.hpp"
+
+namespace {
+using namespace bridgelb;
+
+constexpr double kD = 1e-3, kEps = 0.451335, kNu = 1.5e-4, kRho = 10, kL = 0.0156;
+
+// Ergun (1952), as in REFERENCE.md §4.3 (CalebBell/fluids packed_bed.py::Ergun).
+double ergun_dp(double U, double eps, double L) {
+    const double mu = kNu * kRho;
+    return L * (150 * mu * (1 - eps) * (1 - eps) * U / (eps * eps * eps * kD * kD) +
+                1.75 * (1 - eps) * kRho * U * U / (eps * eps * eps * kD));
+}
+
+validation::Result run_law(const std::string& name, unresolved::DragLaw law) {
+    // REFERENCE.md §4.3 Ergun values at U = 0.002, 0.005, 0.01 m/s (Pa): 22.9921, 57.5046, 115.0906
+    const double Us[3] = {0.002, 0.005, 0.01};
+    const double dx = kD * std::cbrt(M_PI / (6 * (1 - kEps)));  // one grain per cell gives ε
+    const int nx = 8, ny = 8, nz = 16;
+    units::ConverterInput ci;
+    ci.dx = dx, ci.density = kRho, ci.viscosity = kNu * kRho, ci.velocity = 0.01, ci.length = kD;
+    ci.target_tau = 1.0;
+    units::Converter conv(ci);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> jit(-0.15, 0.15);
+    std::vector<Vec3> x, v;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) x.emplace_back(i + 0.5 + jit(rng), j + 0.5 + jit(rng), k + 0.5 + jit(rng));
+    v.assign(x.size(), Vec3::Zero());
+    std::vector<double> d(x.size(), kD / dx), m(x.size(), 1.0);
+    std::vector<std::uint8_t> fixed(x.size(), 1);
+    std::vector<Vec3> f(x.size());
+    unresolved::CouplingOptions o;
+    o.law = law;
+    o.kernel_width = 3.0;
+    std::ofstream csv;
+    if (!validation::output_dir().empty()) {
+        csv.open(validation::output_dir() + "/unresolved-" + name + ".csv");
+        csv << "U_m_s,dP_imposed_Pa,dP_ergun_Pa\n";
+    }
+    double worst = 0;
+    nlohmann::json rows = nlohmann::json::array();
+    for (double Ut : Us) {
+        unresolved::PorousFluid fl(nx, ny, nz);
+        fl.set_viscosity(conv.lattice_viscosity());
+        unresolved::Coupling cpl(o);
+        const double G = ergun_dp(Ut, kEps, kL) / kL;  // Pa/m, a guess; U is what it gives
+        const double Gl = conv.to_lattice_force_density(G);
+        fl.set_body_force({0, 0, Gl});
+        fl.initialise(1.0, {0, 0, 0});
+        double U = 0, Uprev = -1;
+        int s = 0;
+        for (; s < 4000; ++s) {
+            cpl.before_fluid(fl, unresolved::GrainsView{x, v, d, m, fixed, {}}, Vec3(0, 0, -Gl));
+            fl.step();
+            cpl.after_fluid(fl, f);
+            if (s % 50 == 49) {
+                double sum = 0;
+                for (std::int64_t c = 0; c < fl.cells(); ++c) sum += fl.velocity()[3 * c + 2];
+                U = conv.to_si_velocity(sum / double(fl.cells()));
+                if (std::abs(U - Uprev) < 1e-7 * std::abs(U)) break;
+                Uprev = U;
+            }
+        }
+        double emin = 1, emax = 0;
+        for (double e : fl.eps()) emin = std::min(emin, e), emax = std::max(emax, e);
+        const double dp = G * kL, dpe = ergun_dp(U, kEps, kL);
+        const double err = std::abs(dp - dpe) / dpe;
+        worst = std::max(worst, err);
+        rows.push_back({{"U", U}, {"dP_imposed", dp}, {"dP_ergun", dpe}, {"rel_error", err}, {"steps", s + 1},
+                        {"eps_min", emin}, {"eps_max", emax}});
+        if (csv) csv << fmt::format("{:.6g},{:.6g},{:.6g}\n", U, dp, dpe);
+        fmt::print(stderr, "{}: U = {:.5f} m/s, dP = {:.3f} Pa, Ergun {:.3f} Pa ({:+.2f}%), eps {:.3f}..{:.3f}\n",
+                   name, U, dp, dpe, 100 * (dp / dpe - 1), emin, emax);
+    }
+    validation::Result r;
+    r.name = name;
+    r.quantity = "largest relative deviation of the bed pressure drop from Ergun, U = 0.002-0.01 m/s";
+    r.value = worst, r.reference = 0, r.rel_error = worst, r.tolerance = 0.10;
+    r.pass = worst <= r.tolerance;
+    r.source = "Ergun (1952); REFERENCE.md §4.3 (CFDEM ErgunTestMPI parameters)";
+    r.extra["points"] = rows;
+    r.extra["drag_law"] = unresolved::drag_law_name(law);
+    return r;
+}
+
+BRIDGELB_VALIDATION("ergun", "fixed bed, gidaspow drag: pressure drop vs Ergun (REFERENCE.md §4.3)",
+                    [] { return run_law("ergun", unresolved::DragLaw::Gidaspow); });
+BRIDGELB_VALIDATION("ergun-difelice", "fixed bed, Di Felice drag: pressure drop vs Ergun (REFERENCE.md §4.3)",
+                    [] { return run_law("ergun-difelice", unresolved::DragLaw::DiFelice); });
+}  // namespace

@@ -1,0 +1,112 @@
+// terminal-unresolved: one grain settling at ε → 1 in a periodic box of fluid, through the full
+// coupled path (porous fluid, kernel, implicit drag, dem::System in SI). Its terminal slip
+// must match the Di Felice prediction (REFERENCE.md §4.2: quartz in water) within 2%.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "bridgelb/dem/system.hpp"
+#include "bridgelb/units/converter.hpp"
+#include "bridgelb/unresolved/cfd_dem.hpp"
+#include "bridgelb/unresolved/settling.hpp"
+#include "bridgelb/validation/registry.hpp"
+
+namespace {
+using namespace bridgelb;
+
+struct Terminal {
+    double d, predicted, table, measured, eps_seen, re;
+    int steps;
+};
+
+// Quartz (2650 kg/m³) in water (1000 kg/m³, 1e-3 Pa s), g = 9.81 (REFERENCE.md §4.2).
+Terminal settle(double d, double table, double cells_per_d, double width_cells, int nbox, std::ofstream* csv) {
+    const double rho_p = 2650, rho_f = 1000, mu = 1e-3, g = 9.81;
+    const double ut = unresolved::settling_slip(unresolved::DragLaw::DiFelice, d, rho_p, rho_f, mu, g);
+    const double dx = d * cells_per_d;
+    units::ConverterInput ci;
+    ci.dx = dx, ci.density = rho_f, ci.viscosity = mu, ci.velocity = ut, ci.length = d;
+    ci.target_lattice_velocity = 0.04;
+    units::Converter conv(ci);
+    const int nx = nbox, ny = nbox, nz = 2 * nbox;
+    unresolved::PorousFluid fl(nx, ny, nz);
+    fl.set_viscosity(conv.lattice_viscosity());
+    fl.initialise(1.0, {0, 0, 0});
+    dem::Params prm;
+    prm.gravity = Vec3(0, 0, -g);
+    prm.dt_override = true;  // one grain: no contacts, so the contact time step does not apply
+    dem::System sys(prm);
+    dem::Species sp;
+    sp.name = "quartz", sp.density = rho_p;
+    const int s = sys.add_species(sp);
+    sys.add_particle(Vec3(0.5 * nx * dx + 0.3 * dx, 0.5 * ny * dx + 0.1 * dx, 0.8 * nz * dx), 0.5 * d, s);
+    unresolved::CouplingOptions o;
+    o.kernel_width = width_cells;
+    unresolved::CfdDem cd(fl, sys, conv, o, Vec3::Zero(), 1);
+    // mixture hydrostatics of the box: total momentum stays zero
+    const double vbox = double(nx) * ny * nz * dx * dx * dx;
+    const double vp = M_PI / 6 * d * d * d;
+    const double rho_mix = rho_f + (rho_p - rho_f) * vp / vbox;
+    cd.set_mean_pressure_gradient(Vec3(0, 0, -rho_mix * g));
+    // run ~ 12 relaxation times of the grain plus the travel of a few kernel widths
+    const double tp = rho_p * d * d / (18 * mu);
+    const int steps = std::max(400, int(std::ceil(std::max(15 * tp, 40 * width_cells * dx / ut) / conv.dt())));
+    double sum = 0, sum_eps = 0, sum_re = 0;
+    int nav = 0;
+    for (int k = 0; k < steps; ++k) {
+        cd.step();
+        cd.wrap_periodic();
+        const auto& p = sys.particles();
+        // slip against the mean interstitial fluid velocity of the box
+        double uz = 0, se = 0;
+        for (std::int64_t c = 0; c < fl.cells(); ++c) uz += fl.velocity()[3 * c + 2], se += fl.eps()[c];
+        const double uf = conv.to_si_velocity(uz / se);
+        const double slip = uf - p.v[0][2];
+        if (csv) *csv << fmt::format("{},{:.6g},{:.6g},{:.6g}\n", d * 1e3, k * conv.dt(), slip / ut, p.v[0][2]);
+        if (k >= 2 * steps / 3) {
+            sum += slip, ++nav;
+            sum_eps += cd.coupling().grain_eps()[0], sum_re += cd.coupling().grain_reynolds()[0];
+        }
+    }
+    return {d, ut, table, sum / nav, sum_eps / nav, sum_re / nav, steps};
+}
+
+validation::Result run() {
+    const std::string dir = validation::output_dir();
+    std::ofstream csv;
+    if (!dir.empty()) {
+        csv.open(dir + "/unresolved-terminal.csv");
+        csv << "d_mm,t_s,slip_over_ut,v_z\n";
+    }
+    // d (m) and the Di Felice column of REFERENCE.md §4.2 (m/s).
+    const double cases[][2] = {{0.1e-3, 0.00755}, {0.2e-3, 0.02285}, {0.5e-3, 0.07289}};
+    const double cells_per_d = std::getenv("BRIDGELB_UNRES_CPD") ? std::atof(std::getenv("BRIDGELB_UNRES_CPD")) : 10.0;
+    const double width = std::getenv("BRIDGELB_UNRES_W") ? std::atof(std::getenv("BRIDGELB_UNRES_W")) : 3.0;
+    double worst = 0;
+    nlohmann::json rows = nlohmann::json::array();
+    for (auto& c : cases) {
+        const auto t = settle(c[0], c[1], cells_per_d, width, 16, dir.empty() ? nullptr : &csv);
+        const double err = std::abs(t.measured - t.predicted) / t.predicted;
+        worst = std::max(worst, err);
+        rows.push_back({{"d_mm", t.d * 1e3}, {"u_t_predicted", t.predicted}, {"u_t_table", t.table},
+                        {"u_t_measured", t.measured}, {"rel_error", err}, {"eps_at_grain", t.eps_seen},
+                        {"Re", t.re}, {"steps", t.steps}});
+        fmt::print(stderr, "d = {} mm: u_t predicted {:.5f}, measured {:.5f} m/s ({:+.2f}%), eps {:.6f}, {} steps\n",
+                   t.d * 1e3, t.predicted, t.measured, 100 * (t.measured / t.predicted - 1), t.eps_seen, t.steps);
+    }
+    validation::Result r;
+    r.name = "terminal-unresolved";
+    r.quantity = "largest relative deviation of the terminal slip from Di Felice (d = 0.1, 0.2, 0.5 mm)";
+    r.value = worst, r.reference = 0, r.rel_error = worst, r.tolerance = 0.02;
+    r.pass = worst <= r.tolerance;
+    r.source = "Di Felice (1994) at eps = 1; REFERENCE.md §4.2 (quartz in water)";
+    r.extra["cases"] = rows;
+    r.extra["cells_per_diameter"] = 1.0 / cells_per_d;
+    r.extra["kernel_width_cells"] = width;
+    return r;
+}
+
+BRIDGELB_VALIDATION("terminal-unresolved", "single grain settling at eps -> 1: terminal velocity vs Di Felice", run);
+}  // namespace

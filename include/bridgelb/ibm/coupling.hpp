@@ -1,0 +1,54 @@
+#pragma once
+// Resolved-particle coupling of one fluid step (DESIGN §2, steps 1 and 3):
+//   before_fluid(): multi-direct forcing (forcing.hpp) writes the IB force for the coming step;
+//   after_fluid():  hydrodynamic force and torque on each particle,
+//       F_h = −Σ_m F_m ΔV_m + (I^n − I^{n−1})/Δt,   T_h = −Σ_m r_m × F_m ΔV_m + (L^n − L^{n−1})/Δt,
+//     with I, L the linear and angular momentum of the lattice fluid inside the particle
+//     (solid_fraction.hpp), evaluated after each fluid step (Breugem 2012, J. Comput. Phys.
+//     231:4469, Eqs. 11–12; Kempe & Fröhlich 2012, J. Comput. Phys. 231:3663; Uhlmann 2005).
+// Gravity is not in F_h: the particle gets (ρ_p − ρ_f) V_p g from the caller, since the
+// lattice fluid carries no hydrostatic pressure gradient.
+//
+// Momentum bookkeeping: the fluid gains Σ F_m ΔV_m per step exactly, the particle loses it and
+// gains ΔI, so P_fluid − Σ I + Σ m_p U_p is conserved to round-off (validation
+// momentum-balance).
+#include <span>
+#include <vector>
+
+#include "bridgelb/ibm/forcing.hpp"
+#include "bridgelb/ibm/solid_fraction.hpp"
+
+namespace bridgelb::ibm {
+
+class ResolvedCoupling {
+public:
+    explicit ResolvedCoupling(ForcingParams p = {}) : forcing_(p) {}
+    MultiDirectForcing& forcing() { return forcing_; }
+    const MultiDirectForcing& forcing() const { return forcing_; }
+
+    /// Stores the enclosed-fluid momentum of the bodies at their present positions (call once
+    /// before the first step, and whenever bodies are added or removed).
+    template <class Real>
+    void initialise(const lbm::Fluid<Real>& fl, std::span<const Body> bodies);
+
+    template <class Real>
+    void before_fluid(lbm::Fluid<Real>& fl, std::span<const Body> bodies) {
+        forcing_.apply(fl, bodies);
+    }
+
+    /// After fl.step(): hydrodynamic loads per body (lattice units, Δt = 1), bodies still at
+    /// the positions given to before_fluid(). `internal = false` drops the enclosed-fluid term
+    /// (fixed bodies in steady flow, Uhlmann's original scheme).
+    template <class Real>
+    void after_fluid(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::span<V3> force,
+                     std::span<V3> torque, bool internal = true);
+
+    const std::vector<V3>& enclosed_momentum() const { return lin_prev_; }
+    const std::vector<V3>& enclosed_angular_momentum() const { return ang_prev_; }
+
+private:
+    MultiDirectForcing forcing_;
+    std::vector<V3> lin_prev_, ang_prev_;
+};
+
+}  // namespace bridgelb::ibm

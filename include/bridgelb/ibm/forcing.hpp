@@ -1,0 +1,104 @@
+#pragma once
+// Multi-direct forcing of the immersed boundary (Wang, Fan & Luo 2008, Int. J. Multiphase Flow
+// 34:283; Breugem 2012, J. Comput. Phys. 231:4469, §2.2; after Uhlmann 2005, J. Comput. Phys.
+// 209:448), written for the Guo-forced lattice Boltzmann fluid (Guo, Zheng & Shi 2002).
+//
+// One call of apply(), before the fluid step n+1:
+//  1. predictor: at every cell of the markers' stencils, the exact pre-collision moments of the
+//     coming step, ρ* = Σᵢ fᵢ(x − cᵢ), ρ*u* = Σᵢ cᵢ fᵢ(x − cᵢ) + F_body/2, pulled from the stored
+//     post-collision populations (periodic wrap; halfway bounce-back at walls and solid cells;
+//     zero-gradient at open faces). With Guo forcing the fluid reports u = u* + F/(2ρ*) after
+//     the step, so the force that brings the fluid at a cell to a velocity U is 2ρ*(U − u*).
+//  2. sweeps s = 1..N_s (default 2): interpolate U_m = Σ δ u at each marker; marker force
+//     F_m += 2ρ_m (U_b,m − U_m) with U_b,m = v + ω × (X_m − x_c) the rigid-body velocity;
+//     spread f(x) += Σ_m ΔF_m δ(x − X_m) ΔV_m; correct u(x) += Δf(x)/(2ρ*(x)).
+//  3. the total Eulerian force is added into Fluid::force_field(), which the Guo forcing of the
+//     next step() uses.
+// Stencil cells outside the fluid (wall ghosts, solid cells) are dropped and the weights of the
+// marker renormalised, so Σ spread = Σ marker force exactly (momentum-conservative).
+//
+// Spreading is a gather over stencil cells (the marker→cell weights are transposed once per
+// call), so it is race-free and its sums do not depend on the thread count.
+//
+// apply() owns the cells it touches: it zeroes the field where it wrote last time, then adds.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bridgelb/ibm/delta.hpp"
+#include "bridgelb/ibm/markers.hpp"
+#include "bridgelb/ibm/vec.hpp"
+#include "bridgelb/lbm/fluid.hpp"
+
+namespace bridgelb::ibm {
+
+/// A resolved sphere as the forcing sees it (lattice units).
+struct Body {
+    V3 x{0, 0, 0};  ///< centre (cell centres at integer coordinates)
+    V3 v{0, 0, 0};  ///< translational velocity
+    V3 w{0, 0, 0};  ///< angular velocity
+    double radius = 0;
+};
+
+struct ForcingParams {
+    int sweeps = 2;                          ///< N_s ≥ 1 (Breugem 2012 uses 2)
+    DeltaKernel kernel = DeltaKernel::roma3;
+    double retraction = 0.3;                 ///< r_d (dx); Breugem 2012: 0.3
+    double spacing = 1.0;                    ///< marker spacing (dx)
+    bool measure_slip = false;               ///< record the marker slip after each sweep
+};
+
+/// Marker slip |U_m − U_b,m| in lattice units: index 0 before forcing, k after sweep k.
+struct SlipReport {
+    std::vector<double> rms, max;
+};
+
+class MultiDirectForcing {
+public:
+    explicit MultiDirectForcing(ForcingParams p = {});
+    const ForcingParams& params() const { return p_; }
+
+    /// Computes the IB force for the coming step and adds it to fl.force_field() (enabled if
+    /// needed). Bodies are taken at their present position and velocity.
+    template <class Real>
+    void apply(lbm::Fluid<Real>& fl, std::span<const Body> bodies);
+
+    /// Per body, from the last apply(): Σ_m F_m ΔV_m (force the markers put on the fluid) and
+    /// Σ_m (X_m − x_c) × F_m ΔV_m.
+    const std::vector<V3>& force_on_fluid() const { return body_force_; }
+    const std::vector<V3>& torque_on_fluid() const { return body_torque_; }
+    const SlipReport& slip() const { return slip_; }
+    std::size_t markers() const { return mx_.size(); }
+    std::size_t stencil_cells() const { return cell_.size(); }
+
+private:
+    struct Sweeps;
+    void build_markers(std::span<const Body> bodies);
+    template <class Real>
+    void build_stencil(const lbm::Fluid<Real>& fl);
+    template <class Real>
+    void predict(const lbm::Fluid<Real>& fl);
+    void run_sweeps();
+
+    ForcingParams p_;
+    std::vector<MarkerShell> shells_;   // one per body (rebuilt when the radius changes)
+    // markers
+    std::vector<V3> mx_, mub_, mf_;      // position, rigid-body velocity, accumulated force
+    std::vector<double> mdv_, mrho_;
+    std::vector<int> mowner_;
+    // marker → slot weights (CSR) and the transpose slot → (marker, weight)
+    std::vector<int> m_begin_, m_slot_;
+    std::vector<double> m_w_;
+    std::vector<int> c_begin_, c_marker_;
+    std::vector<double> c_w_;
+    // stencil cells (slots)
+    std::vector<std::int64_t> cell_;     // interior linear index
+    std::vector<double> crho_;
+    std::vector<V3> cu_, cf_;
+    std::vector<int> slot_of_;           // dense map cell → slot, −1 when none
+    std::vector<std::int64_t> written_;  // cells written into the field last time
+    std::vector<V3> body_force_, body_torque_;
+    SlipReport slip_;
+};
+
+}  // namespace bridgelb::ibm

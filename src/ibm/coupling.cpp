@@ -1,0 +1,102 @@
+#include "bridgelb/ibm/coupling.hpp"
+
+#include <cmath>
+
+namespace bridgelb::ibm {
+
+template <class Real>
+void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3& angular) {
+    const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+    bool periodic[3];
+    for (int a = 0; a < 3; ++a) periodic[a] = fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = int(std::floor(b.x[a] - b.radius - 1)), hi[a] = int(std::ceil(b.x[a] + b.radius + 1));
+    linear = {0, 0, 0}, angular = {0, 0, 0};
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+                const V3 r{x - b.x[0], y - b.x[1], z - b.x[2]};
+                const double phi = cell_solid_fraction(norm(r), b.radius);
+                if (phi <= 0) continue;
+                int c[3] = {x, y, z};
+                bool inside = true;
+                for (int a = 0; a < 3; ++a) {
+                    if (periodic[a]) c[a] = ((c[a] % n[a]) + n[a]) % n[a];
+                    else if (c[a] < 0 || c[a] >= n[a]) inside = false;
+                }
+                if (!inside || !fl.is_fluid(c[0], c[1], c[2])) continue;
+                const double rho = fl.density(c[0], c[1], c[2]);
+                const auto u = fl.velocity(c[0], c[1], c[2]);
+                const V3 p{phi * rho * u[0], phi * rho * u[1], phi * rho * u[2]};
+                linear += p;
+                angular += cross(r, p);
+            }
+}
+
+template <class Real>
+void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::span<double> out) {
+    const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+    std::fill(out.begin(), out.end(), 0.0);
+    for (const Body& b : bodies) {
+        for (int z = int(std::floor(b.x[2] - b.radius - 1)); z <= int(std::ceil(b.x[2] + b.radius + 1)); ++z)
+            for (int y = int(std::floor(b.x[1] - b.radius - 1)); y <= int(std::ceil(b.x[1] + b.radius + 1)); ++y)
+                for (int x = int(std::floor(b.x[0] - b.radius - 1)); x <= int(std::ceil(b.x[0] + b.radius + 1)); ++x) {
+                    const double phi = cell_solid_fraction(norm(V3{x - b.x[0], y - b.x[1], z - b.x[2]}), b.radius);
+                    if (phi <= 0) continue;
+                    int c[3] = {x, y, z};
+                    bool inside = true;
+                    for (int a = 0; a < 3; ++a) {
+                        if (fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic) c[a] = ((c[a] % n[a]) + n[a]) % n[a];
+                        else if (c[a] < 0 || c[a] >= n[a]) inside = false;
+                    }
+                    if (!inside) continue;
+                    double& o = out[std::size_t(fl.grid().linear(c[0], c[1], c[2]))];
+                    o = std::min(1.0, o + phi);
+                }
+    }
+}
+
+template <class Real>
+void ResolvedCoupling::initialise(const lbm::Fluid<Real>& fl, std::span<const Body> bodies) {
+    lin_prev_.assign(bodies.size(), V3{0, 0, 0});
+    ang_prev_.assign(bodies.size(), V3{0, 0, 0});
+    const std::int64_t nb = std::int64_t(bodies.size());
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t b = 0; b < nb; ++b)
+        internal_momentum(fl, bodies[std::size_t(b)], lin_prev_[std::size_t(b)], ang_prev_[std::size_t(b)]);
+}
+
+template <class Real>
+void ResolvedCoupling::after_fluid(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::span<V3> force,
+                                   std::span<V3> torque, bool internal) {
+    if (lin_prev_.size() != bodies.size()) initialise(fl, bodies);
+    const auto& F = forcing_.force_on_fluid();
+    const auto& T = forcing_.torque_on_fluid();
+    const std::int64_t nb = std::int64_t(bodies.size());
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t bi = 0; bi < nb; ++bi) {
+        const std::size_t b = std::size_t(bi);
+        V3 f = b < F.size() ? -1.0 * F[b] : V3{0, 0, 0};
+        V3 t = b < T.size() ? -1.0 * T[b] : V3{0, 0, 0};
+        if (internal) {
+            V3 lin, ang;
+            internal_momentum(fl, bodies[b], lin, ang);
+            f += lin - lin_prev_[b];
+            t += ang - ang_prev_[b];
+            lin_prev_[b] = lin, ang_prev_[b] = ang;
+        }
+        force[b] = f, torque[b] = t;
+    }
+}
+
+#define BRIDGELB_IBM_INST(R)                                                                              \
+    template void internal_momentum<R>(const lbm::Fluid<R>&, const Body&, V3&, V3&);                     \
+    template void fill_solid_fraction<R>(const lbm::Fluid<R>&, std::span<const Body>, std::span<double>); \
+    template void ResolvedCoupling::initialise<R>(const lbm::Fluid<R>&, std::span<const Body>);          \
+    template void ResolvedCoupling::after_fluid<R>(const lbm::Fluid<R>&, std::span<const Body>,         \
+                                                   std::span<V3>, std::span<V3>, bool);
+BRIDGELB_IBM_INST(double)
+BRIDGELB_IBM_INST(float)
+#undef BRIDGELB_IBM_INST
+
+}  // namespace bridgelb::ibm

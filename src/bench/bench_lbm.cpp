@@ -1,6 +1,7 @@
 // Benchmark of the fused stream–collide kernel: a periodic n³ box full of fluid (a decaying
 // shear wave, so the populations are not trivial), timed over `steps` steps after warm-up.
-// The figure of merit is the roofline ratio: MLUPS × bytes per update (two FP64 buffers:
+// Rheology `local-constant` runs the same Newtonian fluid through the local-viscosity path
+// (strain rate, per-cell ω) to show its cost. The figure of merit is the roofline ratio: MLUPS × bytes per update (two FP64 buffers:
 // 19 reads + 19 writes of 8 B = 304 B) over the STREAM-copy bandwidth measured in this process.
 #include <omp.h>
 
@@ -10,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <vector>
 
 #include "bridgelb/bench/registry.hpp"
 #include "bridgelb/core/error.hpp"
@@ -20,7 +22,6 @@ using namespace bridgelb;
 
 template <class Visc>
 double time_steps(lbm::Fluid<>& fl, int steps, const Visc& visc) {
-    for (int k = 0; k < 3; ++k) fl.step(visc);  // warm-up, builds the link tables
     auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < steps; ++k) fl.step(visc);
     auto t1 = std::chrono::steady_clock::now();
@@ -39,7 +40,7 @@ int bench_lbm(const bench::Options& o) {
                          "have their own benchmark); got '" + o.rheology + "'");
     const int threads = omp_get_max_threads();
     const std::int64_t cells = std::int64_t(n) * n * n;
-    const int steps = o.steps > 0 ? o.steps : int(std::max<std::int64_t>(10, 400000000LL / cells));
+    const int steps = o.steps > 0 ? o.steps : int(std::max<std::int64_t>(5, 100000000LL / cells));
 
     lbm::Fluid<> fl(n, n, n);
     fl.set_viscosity(0.05);
@@ -49,11 +50,29 @@ int bench_lbm(const bench::Options& o) {
         rho = 1.0;
         u = {0.01 * std::sin(k * y), 0.0, 0.0};
     });
-    const double secs = local ? time_steps(fl, steps, lbm::LocalConstant{0.05})
-                              : time_steps(fl, steps, lbm::Newtonian{});
+    // Kernel and STREAM copy are measured in alternation and the best of each is kept, so a
+    // burst of load from other processes on a shared machine hits both figures alike.
+    const int rounds = 4;
+    for (int k = 0; k < 3; ++k) local ? (void)fl.step(lbm::LocalConstant{0.05}) : (void)fl.step();  // warm-up
+    double secs = 1e300, secs_other = 1e300, bw = 0;
+    const bool nt = fl.streaming_stores();
+    std::vector<double> all_mlups, all_bw;
+    for (int r = 0; r < rounds; ++r) {
+        const double s = local ? time_steps(fl, steps, lbm::LocalConstant{0.05})
+                               : time_steps(fl, steps, lbm::Newtonian{});
+        const double b = bench::stream_copy_bandwidth(std::size_t(1) << 28, 3);
+        secs = std::min(secs, s);
+        bw = std::max(bw, b);
+        all_mlups.push_back(double(cells) * steps / s / 1e6);
+        all_bw.push_back(b / 1e9);
+        if (!local) {  // the other store flavour, for the record
+            fl.set_streaming_stores(!nt);
+            secs_other = std::min(secs_other, time_steps(fl, steps, lbm::Newtonian{}));
+            fl.set_streaming_stores(nt);
+        }
+    }
     const double mlups = double(cells) * steps / secs / 1e6;
     const double bytes = 2.0 * lbm::d3q19::Q * sizeof(double);
-    const double bw = bench::stream_copy_bandwidth();
     const double ratio = mlups * 1e6 * bytes / bw;
     if (o.json) {
         nlohmann::json j{{"benchmark", "lbm"},          {"n", n},
@@ -61,7 +80,10 @@ int bench_lbm(const bench::Options& o) {
                          {"threads", threads},          {"steps", steps},
                          {"seconds", secs},             {"mlups", mlups},
                          {"bytes_per_update", bytes},   {"stream_copy_gbps", bw / 1e9},
-                         {"roofline_ratio", ratio}};
+                         {"roofline_ratio", ratio},      {"rounds", rounds},
+                         {"mlups_rounds", all_mlups},   {"stream_copy_gbps_rounds", all_bw},
+                         {"streaming_stores", nt}};
+        if (!local) j[nt ? "mlups_plain_stores" : "mlups_streaming_stores"] = double(cells) * steps / secs_other / 1e6;
         std::cout << j.dump() << std::endl;
     } else {
         std::printf("lbm %d^3 %s %s, %d threads, %d steps: %.1f MLUPS, %.0f B/update, STREAM copy "

@@ -118,6 +118,11 @@ public:
     template <class Visc>
     StepStats step(const Visc& visc);
     long long steps_taken() const { return steps_; }
+    /// Non-temporal (streaming) stores of the written buffer in the vectorised Newtonian FP64
+    /// path: they skip the read-for-ownership of the destination (304 instead of 456 B of memory
+    /// traffic per update). Whether that is faster depends on the machine; see docs/performance.md.
+    void set_streaming_stores(bool on) { streaming_stores_ = on; }
+    bool streaming_stores() const { return streaming_stores_; }
 
     // ---- diagnostics (lattice units) ----------------------------------------------------
     double total_mass() const;
@@ -166,7 +171,7 @@ private:
         return body_[comp] + (field_.empty() ? 0.0 : field_[3 * lin + comp]);
     }
     void moments(std::int64_t idx, std::int64_t lin, double& rho, double u[3]) const;
-    template <class Visc, bool kField>
+    template <class Visc, bool kField, bool kNT>
     StepStats kernel(const Visc& visc);
 
     Grid g_;
@@ -192,6 +197,7 @@ private:
     double magic_ = 3.0 / 16.0;
     std::array<double, 3> body_{0.0, 0.0, 0.0};
     bool dirty_ = true;
+    bool streaming_stores_ = true;
     long long steps_ = 0;
 };
 

@@ -42,7 +42,11 @@ StepStats Fluid<Real>::step(const Visc& visc) {
         if (omega_cell_.empty()) reset_local_viscosity(nu_);
     }
     apply_boundaries();
-    StepStats st = field_.empty() ? kernel<Visc, false>(visc) : kernel<Visc, true>(visc);
+    StepStats st;
+    if (streaming_stores_)
+        st = field_.empty() ? kernel<Visc, false, true>(visc) : kernel<Visc, true, true>(visc);
+    else
+        st = field_.empty() ? kernel<Visc, false, false>(visc) : kernel<Visc, true, false>(visc);
     std::swap(src_, dst_);
     ++steps_;
     return st;
@@ -145,7 +149,7 @@ inline void relax(const V (&f)[d3q19::Q], const CellState<V>& c, W op, W om, V (
 }  // namespace detail
 
 template <class Real>
-template <class Visc, bool kField>
+template <class Visc, bool kField, bool kNT>
 StepStats Fluid<Real>::kernel(const Visc& visc) {
     using namespace d3q19;
     constexpr bool kLocal = Visc::kLocal;
@@ -240,7 +244,10 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
                     vec8 out[Q];
                     detail::relax(f, c, rx.omega_plus, rx.omega_minus, out);
 #pragma GCC unroll 19
-                    for (int q = 0; q < Q; ++q) detail::stream_store(d + q * C + i, out[q]);
+                    for (int q = 0; q < Q; ++q) {
+                        if constexpr (kNT) detail::stream_store(d + q * C + i, out[q]);
+                        else std::memcpy(d + q * C + i, &out[q], sizeof(vec8));
+                    }
                 }
                 for (int k = k1; k < len; ++k) cell(base + k, lbase + k, lo, hi);
             } else {
@@ -248,7 +255,7 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
                 for (int k = 0; k < len; ++k) cell(base + k, lbase + k, lo, hi);
             }
         }
-        if constexpr (kVec) _mm_sfence();  // non-temporal stores visible before the barrier
+        if constexpr (kVec && kNT) _mm_sfence();  // non-temporal stores visible before the barrier
     }
     return StepStats{lo, hi};
 }

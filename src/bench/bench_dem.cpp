@@ -34,9 +34,9 @@ int run(const Options& o) {
     const int a = s.add_species(sp);
     s.set_wall_material({10e6, 0.3});
     s.default_pair().laws = {NormalLaw::Hertz, TangentialLaw::History, RollingLaw::Cdt, CohesionLaw::Sjkr};
-    // Mean grain volume 0.509 mm³: the box height for 0.3 solids fraction, plus headroom.
+    // Mean grain volume 0.509 mm³: the box height for 0.33 solids fraction, plus headroom.
     const double vol = double(n) * 0.5 * M_PI / 6 * (std::pow(0.6e-3, 3) + std::pow(1.2e-3, 3));
-    const double H = vol / (L * L * 0.3);
+    const double H = vol / (L * L * 0.33);
     for (int k = 0; k < 3; ++k) {
         Vec3 nn = Vec3::Zero();
         nn[k] = -1;
@@ -54,17 +54,22 @@ int run(const Options& o) {
     auto t0 = std::chrono::steady_clock::now();
     insert_random(s, req);
     const double t_insert = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // Pour and settle: run until the bed is packed (mean coordination ≥ 4 and the kinetic
-    // energy per particle below that of a 1 cm/s grain), at most 0.12 s.
+    // Pour and settle. To keep the bench short the pour runs under 10 g (impacts of ≤ 2.5 m/s
+    // still last ≥ 35 steps) until the bed is packed (mean coordination ≥ 4, kinetic energy
+    // per grain below that of a small grain at 1 cm/s), then relaxes for 5000 steps under g.
     omp_set_num_threads(max_threads);
     t0 = std::chrono::steady_clock::now();
     const double m_small = 1150 * M_PI / 6 * std::pow(0.6e-3, 3);
     int settle_steps = 0;
-    while (settle_steps < 120000) {
+    s.params().gravity = Vec3(0, 0, -98.1);
+    while (settle_steps < 60000) {
         s.advance(1000, dt);
         settle_steps += 1000;
         if (s.mean_coordination() >= 4 && s.kinetic_energy() / n < 0.5 * m_small * 1e-4) break;
     }
+    s.params().gravity = Vec3(0, 0, -9.81);
+    s.advance(5000, dt);
+    settle_steps += 5000;
     const double t_settle = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json out = {{"benchmark", "dem"}, {"particles", n}, {"dt_s", dt}, {"insert_s", t_insert},
                           {"settle_steps", settle_steps}, {"settle_s", t_settle}};

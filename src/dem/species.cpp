@@ -42,13 +42,13 @@ void need(bool ok, const std::string& msg) {
 
 void validate(const Species& s) {
     const std::string w = "species '" + s.name + "': ";
-    need(s.density > 0, w + fmt::format("density must be > 0 kg/m³ (got {})", s.density));
+    need(s.density > 0, w + fmt::format("density must be > 0 kg/m³ (got {:g})", s.density));
     need(s.youngs_modulus > 0,
-         w + fmt::format("Young's modulus must be > 0 Pa (got {})", s.youngs_modulus));
+         w + fmt::format("Young's modulus must be > 0 Pa (got {:g})", s.youngs_modulus));
     need(s.poisson_ratio > -1 && s.poisson_ratio < 0.5,
          w + fmt::format("Poisson ratio must be in (-1, 0.5) (got {})", s.poisson_ratio));
     need(s.restitution > 0 && s.restitution <= 1,
-         w + fmt::format("restitution must be in (0, 1] (got {})", s.restitution));
+         w + fmt::format("restitution must be in (0, 1] (got {:g})", s.restitution));
     need(s.friction >= 0, w + fmt::format("friction must be >= 0 (got {})", s.friction));
     need(s.rolling_friction >= 0,
          w + fmt::format("rolling friction must be >= 0 (got {})", s.rolling_friction));

@@ -5,7 +5,7 @@
 // must stay constant: P_fluid = Σ_cells Σ_i c_i f_i (post-collision, i.e. the fluid's Σ ρu plus
 // half the last step's force), I_p the lattice fluid's momentum inside grain p (the IB fluid
 // fills the grains, Breugem 2012, J. Comput. Phys. 231:4469, Eq. 11), U_p the grain velocities.
-// This checks that the spread force equals the marker force, that the particle equations use
+// Grain momentum includes the virtual-mass term of motion.hpp (Schwarz et al. 2015). This checks that the spread force equals the marker force, that the particle equations use
 // exactly the momentum the fluid lost, and that the contacts are pairwise equal and opposite.
 //
 // Contacts: dem::System has no periodic images, so this case uses a minimal linear soft-sphere
@@ -32,7 +32,7 @@ V3 total(lbm::Fluid<>& fl, const std::vector<ibm::Sphere>& s, const ibm::Resolve
     auto F = fl.force_field();
     for (std::size_t i = 0; i < F.size(); i += 3) P += 0.5 * V3{F[i], F[i + 1], F[i + 2]};
     fluid_part = P;
-    for (std::size_t k = 0; k < s.size(); ++k) P += s[k].mass() * s[k].v - cp.enclosed_momentum()[k];
+    for (std::size_t k = 0; k < s.size(); ++k) P += s[k].momentum() - cp.enclosed_momentum()[k];
     return P;
 }
 
@@ -47,20 +47,38 @@ validation::Result momentum_balance() {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U01(0.0, 1.0);
     std::vector<ibm::Sphere> s;
-    while (int(s.size()) < N) {  // random non-overlapping placement (minimum image)
-        ibm::Sphere c;
-        c.x = {L * U01(rng), L * U01(rng), L * U01(rng)}, c.radius = R, c.density = rho_p;
+    // 10 pairs set on a collision course (gap 0.2 dx, closing speed 0.04) plus a common drift,
+    // so contacts happen before the fluid has slowed the grains; pairs do not overlap others.
+    while (int(s.size()) < N) {
+        const V3 c{L * U01(rng), L * U01(rng), L * U01(rng)};
+        V3 e{U01(rng) - 0.5, U01(rng) - 0.5, U01(rng) - 0.5};
+        e = (1.0 / norm(e)) * e;
+        ibm::Sphere a, b;
+        a.radius = b.radius = R, a.density = b.density = rho_p;
+        a.x = c - (R + 0.1) * e, b.x = c + (R + 0.1) * e;
         bool ok = true;
-        for (const auto& o : s) {
-            V3 d = c.x - o.x;
-            for (int a = 0; a < 3; ++a) d[a] -= L * std::round(d[a] / L);
-            ok = ok && norm(d) > 2 * R + 1.0;
-        }
+        for (const auto& o : s)
+            for (const ibm::Sphere* q : {&a, &b}) {
+                V3 d = q->x - o.x;
+                for (int k = 0; k < 3; ++k) d[k] -= L * std::round(d[k] / L);
+                ok = ok && norm(d) > 2 * R + 1.0;
+            }
         if (!ok) continue;
-        c.v = {0.02 * (U01(rng) - 0.5) + 0.004, 0.02 * (U01(rng) - 0.5), 0.02 * (U01(rng) - 0.5)};
-        c.w = {0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5)};
-        s.push_back(c);
+        const V3 drift{0.004, 0.001 * (U01(rng) - 0.5), 0.001 * (U01(rng) - 0.5)};
+        a.v = drift + 0.02 * e, b.v = drift - 0.02 * e;
+        a.w = {0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5)};
+        b.w = {0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5), 0.002 * (U01(rng) - 0.5)};
+        s.push_back(a), s.push_back(b);
     }
+    // Fluid starts moving with each grain out to R + 1 dx (no impulsive start), at rest elsewhere.
+    fl.initialise([&](int x, int y, int z, double& rho, std::array<double, 3>& u) {
+        rho = 1.0, u = {0, 0, 0};
+        for (const auto& g : s) {
+            V3 d = V3{double(x), double(y), double(z)} - g.x;
+            for (int k = 0; k < 3; ++k) d[k] -= L * std::round(d[k] / L);
+            if (norm(d) < g.radius + 1.0) u = {g.v[0] + cross(g.w, d)[0], g.v[1] + cross(g.w, d)[1], g.v[2] + cross(g.w, d)[2]};
+        }
+    });
     const double mstar = 0.5 * s[0].mass();
     const double k = mstar * std::pow(std::numbers::pi / 20.0, 2);
     ibm::ResolvedCoupling cp;
@@ -121,6 +139,7 @@ validation::Result momentum_balance() {
     r.extra["P0"] = {P0[0], P0[1], P0[2]};
     r.extra["sum_grain_momentum_magnitudes"] = pmag;
     r.extra["fluid_momentum_end"] = {fl_end[0], fl_end[1], fl_end[2]};
+    r.extra["virtual_mass_CV"] = s[0].virtual_mass;
     r.extra["contact"] = "linear spring, minimum image, contact time 20 steps (local to this case)";
     return r;
 }

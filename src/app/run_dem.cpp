@@ -58,6 +58,7 @@ int run_dem_case(const config::Case& c, const RunOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     double next_out = setup.output_interval;
     std::int64_t psteps = 0;
+    double next_progress = 0;
     while (s.time() < setup.end_time - 0.5 * dt) {
         const int n = int(std::min<double>(chunk, std::ceil((setup.end_time - s.time()) / dt - 1e-9)));
         if (setup.injector) setup.injector->step(s);
@@ -73,8 +74,9 @@ int run_dem_case(const config::Case& c, const RunOptions& opt) {
             write();
             next_out += setup.output_interval;
         }
-        if (opt.progress) {
-            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (opt.progress && wall >= next_progress) {
+            next_progress = wall + 0.5;  // at most two updates a second
             std::cout << fmt::format("\rDEM t = {:.5f} / {:.5f} s  particles {}  contacts {}  coordination {:.2f}  "
                                      "{:.3g} particle-steps/s   ",
                                      s.time(), setup.end_time, s.particles().size(), s.pair_contacts() + s.wall_contacts(),

@@ -1,2 +1,7 @@
-# Validation cases of the unresolved (drag-based CFD-DEM) mode; each fits CI (≤ ~60 s on 2 cores, Release).
+# Validation cases of the unresolved (drag-based CFD-DEM) mode that fit CI (≤ ~60 s on 2 cores,
+# Release). terminal-unresolved (~2.5 min) and hindered-settling (several minutes) run from
+# `bridgelb validate NAME`; ergun-difelice documents a known shortfall of the Di Felice law against
+# Ergun (−15 to −17%, docs/validation/unresolved.md) and is not listed.
 bridgelb_add_validation(difelice-chi TIMEOUT 30)
+bridgelb_add_validation(momentum-balance-unresolved TIMEOUT 120)
+bridgelb_add_validation(ergun TIMEOUT 120)

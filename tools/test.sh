@@ -7,12 +7,14 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-ctest --test-dir build --output-on-failure -j"$jobs"
+# Tests run side by side, one OpenMP thread each (cases that test threading set their own
+# count): oversubscribed OpenMP barriers would slow every case several-fold.
+OMP_NUM_THREADS=1 ctest --test-dir build --output-on-failure -j"$jobs"
 
 if [ "${BRIDGELB_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBRIDGELB_SANITIZE=ON
   cmake --build build-asan -j"$jobs" --target bridgelb_unit_tests
-  ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs"
 fi
 echo "test.sh: all tests passed"

@@ -34,9 +34,10 @@ int run(const Options& o) {
     const int a = s.add_species(sp);
     s.set_wall_material({10e6, 0.3});
     s.default_pair().laws = {NormalLaw::Hertz, TangentialLaw::History, RollingLaw::Cdt, CohesionLaw::Sjkr};
-    // Mean grain volume 0.509 mm³: the box height for 0.33 solids fraction, plus headroom.
+    // Mean grain volume 0.509 mm³. Random sequential insertion of this bidisperse mix jams
+    // near 0.29 solids fraction, so grains are inserted loose (0.22) and settle into the bed.
     const double vol = double(n) * 0.5 * M_PI / 6 * (std::pow(0.6e-3, 3) + std::pow(1.2e-3, 3));
-    const double H = vol / (L * L * 0.33);
+    const double H = vol / (L * L * 0.22);
     for (int k = 0; k < 3; ++k) {
         Vec3 nn = Vec3::Zero();
         nn[k] = -1;

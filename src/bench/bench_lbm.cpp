@@ -1,8 +1,12 @@
 // Benchmark of the fused stream–collide kernel: a periodic n³ box full of fluid (a decaying
 // shear wave, so the populations are not trivial and, for a rheology law, ν varies per cell),
-// timed over `steps` steps after warm-up, against the STREAM-copy bandwidth measured in this
-// process (bench::time_against_copy). The figure of merit is the roofline ratio
-//   MLUPS × bytes per update / STREAM-copy bandwidth,
+// timed over `steps` steps after warm-up, against the STREAM copy and the in-place update
+// stream measured in this process (bench::time_against_copy). The figure of merit is the
+// roofline ratio
+//   MLUPS × bytes per update / max(STREAM copy, in-place update bandwidth).
+// The copy alone is not a ceiling for this kernel: its stores to fresh lines cost a read for
+// ownership that STREAM does not count (24 B moved per 16 B counted), which an in-place kernel
+// never pays, so against the copy alone it reads up to 1.5 (`copy_ratio`, reported beside).
 // bytes per update = 19 reads + 19 writes of 8 B = 304 B for the Newtonian kernel (one lattice
 // updated in place, so no line is read for ownership); a local viscosity policy also reads and
 // writes the cell's ω and writes its γ̇ (328 B; the ratio at the Newtonian 304 B is reported
@@ -93,24 +97,27 @@ int run(const bench::Options& o, const std::string& bench_name, const std::strin
     const auto r = bench::time_against_copy(rounds, kernels);
     const double clamped_frac = double(clamped) / (double(cells) * steps * rounds);
 
-    const double bw = r.copy_bandwidth;
+    const double bw = r.roofline_bandwidth();
     auto mlups_of = [&](double secs) { return double(cells) * steps / secs / 1e6; };
     const double bytes_pop = 2.0 * lbm::d3q19::Q * sizeof(double);
     const double bytes = bytes_pop + (newtonian ? 0.0 : 3.0 * sizeof(double));  // + ω read and written, γ̇ written
     const double mlups = mlups_of(r.best_seconds[0]);
     const double ratio = mlups * 1e6 * bytes / bw;
-    std::vector<double> mlups_rounds, bw_rounds;
+    std::vector<double> mlups_rounds, bw_rounds, update_rounds;
     for (double s : r.seconds_rounds[0]) mlups_rounds.push_back(mlups_of(s));
     for (double b : r.copy_rounds) bw_rounds.push_back(b / 1e9);
+    for (double b : r.update_rounds) update_rounds.push_back(b / 1e9);
     const std::string law_label = law ? rheology::law_name(*law) : rheology_name;
     if (o.json) {
         nlohmann::json j{{"benchmark", bench_name},     {"n", n},
                          {"collision", o.collision},    {"rheology", rheology_name},
                          {"threads", threads},          {"steps", steps},
                          {"seconds", r.best_seconds[0]}, {"mlups", mlups},
-                         {"bytes_per_update", bytes},   {"stream_copy_gbps", bw / 1e9},
+                         {"bytes_per_update", bytes},   {"stream_copy_gbps", r.copy_bandwidth / 1e9},
                          {"roofline_ratio", ratio},     {"rounds", rounds},
-                         {"mlups_rounds", mlups_rounds}, {"stream_copy_gbps_rounds", bw_rounds}};
+                         {"mlups_rounds", mlups_rounds}, {"stream_copy_gbps_rounds", bw_rounds},
+                         {"stream_update_gbps", r.update_bandwidth / 1e9}, {"stream_update_gbps_rounds", update_rounds},
+                         {"roofline_gbps", bw / 1e9},   {"copy_ratio", mlups * 1e6 * bytes / r.copy_bandwidth}};
         if (!newtonian) {
             const double mlups_newt = mlups_of(r.best_seconds[1]);
             j["law"] = law_label;
@@ -123,9 +130,9 @@ int run(const bench::Options& o, const std::string& bench_name, const std::strin
         std::cout << j.dump() << std::endl;
     } else {
         std::printf("%s %d^3 %s %s, %d threads, %d steps: %.1f MLUPS, %.0f B/update, STREAM copy %.2f GB/s, "
-                    "roofline ratio %.3f",
+                    "in-place update %.2f GB/s, roofline ratio %.3f",
                     bench_name.c_str(), n, o.collision.c_str(), law_label.c_str(), threads, steps, mlups, bytes,
-                    bw / 1e9, ratio);
+                    r.copy_bandwidth / 1e9, r.update_bandwidth / 1e9, ratio);
         if (!newtonian) {
             const double mlups_newt = mlups_of(r.best_seconds[1]);
             std::printf(" (%.3f at 304 B); clamped %.1f%% of updates; Newtonian kernel %.1f MLUPS, ratio %.3f",

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -96,19 +97,19 @@ int bench_unresolved(const bench::Options& o) {
     const double per_step = (t_cpl + t_fl + t_dem) / steps;
     const double mlups = cells * steps / t_fl / 1e6;
     const double bytes = 2.0 * lbm::d3q19::Q * sizeof(double);
-    const double bw = bench::stream_copy_bandwidth();
+    const double bw = std::max(bench::stream_copy_bandwidth(), bench::stream_update_bandwidth());  // see bench lbm
     const int threads = omp_get_max_threads();
     if (o.json) {
         nlohmann::json j{{"benchmark", "unresolved"}, {"n", n}, {"cells", cells}, {"grains", N},
                          {"threads", threads}, {"steps", steps}, {"dem_substeps", nsub},
                          {"step_s", per_step}, {"fluid_s", t_fl / steps}, {"coupling_s", t_cpl / steps},
-                         {"dem_s", t_dem / steps}, {"fluid_mlups", mlups}, {"stream_copy_gbps", bw / 1e9},
+                         {"dem_s", t_dem / steps}, {"fluid_mlups", mlups}, {"roofline_gbps", bw / 1e9},
                          {"fluid_roofline_ratio", mlups * 1e6 * bytes / bw}, {"pair_contacts", sys.pair_contacts()}};
         std::cout << j.dump() << std::endl;
     } else {
         std::printf("unresolved %d^3 cells, %zu grains, %d threads, %d steps (%d DEM substeps each): %.1f ms/step = "
-                    "fluid %.1f + coupling %.1f + DEM %.1f ms; fluid %.1f MLUPS, roofline ratio %.3f (STREAM copy "
-                    "%.2f GB/s)\n",
+                    "fluid %.1f + coupling %.1f + DEM %.1f ms; fluid %.1f MLUPS, roofline ratio %.3f (faster of STREAM copy "
+                    "and in-place update %.2f GB/s)\n",
                     n, N, threads, steps, nsub, 1e3 * per_step, 1e3 * t_fl / steps, 1e3 * t_cpl / steps,
                     1e3 * t_dem / steps, mlups, mlups * 1e6 * bytes / bw, bw / 1e9);
     }

@@ -51,6 +51,25 @@ double stream_copy_bandwidth(std::size_t bytes_per_array, int repeats) {
     return best;
 }
 
+double stream_update_bandwidth(std::size_t bytes, int repeats) {
+    const std::size_t n = bytes / sizeof(double);
+    std::unique_ptr<double[]> a(new double[n]);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) a[i] = 1.0 + double(i % 7);
+    double best = 0;
+    for (int r = 0; r < repeats; ++r) {
+        // Alternate the factor so the values stay bounded over any number of repeats.
+        const double s = r % 2 == 0 ? 1.0000001 : 1.0 / 1.0000001;
+        auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) a[i] *= s;
+        auto t1 = std::chrono::steady_clock::now();
+        double secs = std::chrono::duration<double>(t1 - t0).count();
+        best = std::max(best, 2.0 * double(n) * sizeof(double) / secs);
+    }
+    return best;
+}
+
 RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels) {
     RoundsResult r;
     r.best_seconds.assign(kernels.size(), 1e300);
@@ -64,6 +83,9 @@ RoundsResult time_against_copy(int rounds, const std::vector<std::function<doubl
         const double b = stream_copy_bandwidth(std::size_t(1) << 28, 3);
         r.copy_bandwidth = std::max(r.copy_bandwidth, b);
         r.copy_rounds.push_back(b);
+        const double u = stream_update_bandwidth(std::size_t(1) << 29, 3);
+        r.update_bandwidth = std::max(r.update_bandwidth, u);
+        r.update_rounds.push_back(u);
     }
     return r;
 }

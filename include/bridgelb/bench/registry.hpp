@@ -32,6 +32,14 @@ const Bench* find_bench(const std::string& name);
 /// OpenMP thread count over arrays far larger than the last-level cache.
 double stream_copy_bandwidth(std::size_t bytes_per_array = std::size_t(1) << 28, int repeats = 5);
 
+/// In-place update bandwidth in bytes/s (a[i] = s·a[i]; one read and one write of 8 B counted
+/// per element) over one array of `bytes` — the same footprint as the copy's two arrays. This is
+/// the access pattern of a kernel that updates its lattice in place (AA): every line is read and
+/// written back, none is read for ownership only. The copy's store to a fresh line costs a hidden
+/// read for ownership (24 B moved, 16 B counted), so an in-place kernel can "beat" the copy; it
+/// cannot beat this.
+double stream_update_bandwidth(std::size_t bytes = std::size_t(1) << 29, int repeats = 5);
+
 /// Wall-clock seconds of `steps` calls of step().
 template <class Step>
 double time_steps(int steps, Step&& step) {
@@ -40,14 +48,18 @@ double time_steps(int steps, Step&& step) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Kernels timed against the STREAM copy in alternation: each round runs every kernel once
-/// (kernels[k]() returns its seconds) and then the copy, and the best of each is kept, so a
-/// burst of load from other processes on a shared machine hits all figures alike.
+/// Kernels timed against the STREAM copy and the in-place update in alternation: each round
+/// runs every kernel once (kernels[k]() returns its seconds) and then both streams, and the best
+/// of each is kept, so a burst of load from other processes on a shared machine hits all figures
+/// alike. The roofline is the faster of the two streams.
 struct RoundsResult {
     std::vector<double> best_seconds;                 ///< per kernel
     std::vector<std::vector<double>> seconds_rounds;  ///< per kernel, per round
     double copy_bandwidth = 0;                        ///< best, bytes/s
     std::vector<double> copy_rounds;                  ///< bytes/s per round
+    double update_bandwidth = 0;                      ///< best in-place update, bytes/s
+    std::vector<double> update_rounds;                ///< bytes/s per round
+    double roofline_bandwidth() const { return copy_bandwidth > update_bandwidth ? copy_bandwidth : update_bandwidth; }
 };
 RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels);
 

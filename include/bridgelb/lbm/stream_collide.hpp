@@ -226,8 +226,11 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
             nhi += detail::count_true(high);
             nu = low ? nu_min : (high ? nu_max : nu);
             const V t = 3.0 * nu;  // τ⁺ − ½
-            op = 1.0 / (t + 0.5);
-            om = bgk ? op : 1.0 / (magic / t + 0.5);
+            // ω⁺ = 1/(t + ½) and, from Λ = t (τ⁻ − ½), ω⁻ = t/(Λ + ½t): one division for both.
+            const V a = t + 0.5, b = magic + 0.5 * t;
+            const V r = 1.0 / (a * b);
+            op = b * r;
+            om = bgk ? op : t * a * r;
             put(om_cell + i, op);
             // γ̇ is written only: a streaming store skips reading the line first.
             if constexpr (kBlock) simd::stream(gam_out + i, gam);

@@ -94,7 +94,9 @@ int run(const bench::Options& o, const std::string& bench_name, const std::strin
     std::vector<std::function<double()>> kernels{[&] { return bench::time_steps(steps, step); }};
     if (!newtonian) kernels.push_back([&] { return bench::time_steps(steps, [&] { twin.step(); }); });
     clamped = 0;
-    const auto r = bench::time_against_copy(rounds, kernels);
+    // The update stream over the kernel's own footprint (populations, and ω and γ̇ for a law).
+    const auto footprint = std::size_t(cells) * sizeof(double) * (lbm::d3q19::Q + (newtonian ? 0 : 2));
+    const auto r = bench::time_against_copy(rounds, kernels, footprint);
     const double clamped_frac = double(clamped) / (double(cells) * steps * rounds);
 
     const double bw = r.roofline_bandwidth();
@@ -117,7 +119,8 @@ int run(const bench::Options& o, const std::string& bench_name, const std::strin
                          {"roofline_ratio", ratio},     {"rounds", rounds},
                          {"mlups_rounds", mlups_rounds}, {"stream_copy_gbps_rounds", bw_rounds},
                          {"stream_update_gbps", r.update_bandwidth / 1e9}, {"stream_update_gbps_rounds", update_rounds},
-                         {"roofline_gbps", bw / 1e9},   {"copy_ratio", mlups * 1e6 * bytes / r.copy_bandwidth}};
+                         {"roofline_gbps", bw / 1e9},   {"copy_ratio", mlups * 1e6 * bytes / r.copy_bandwidth},
+                         {"update_footprint_mib", double(footprint) / (1 << 20)}};
         if (!newtonian) {
             const double mlups_newt = mlups_of(r.best_seconds[1]);
             j["law"] = law_label;

@@ -70,7 +70,8 @@ double stream_update_bandwidth(std::size_t bytes, int repeats) {
     return best;
 }
 
-RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels) {
+RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels,
+                               std::size_t update_bytes) {
     RoundsResult r;
     r.best_seconds.assign(kernels.size(), 1e300);
     r.seconds_rounds.resize(kernels.size());
@@ -83,7 +84,7 @@ RoundsResult time_against_copy(int rounds, const std::vector<std::function<doubl
         const double b = stream_copy_bandwidth(std::size_t(1) << 28, 3);
         r.copy_bandwidth = std::max(r.copy_bandwidth, b);
         r.copy_rounds.push_back(b);
-        const double u = stream_update_bandwidth(std::size_t(1) << 29, 3);
+        const double u = stream_update_bandwidth(update_bytes, 3);
         r.update_bandwidth = std::max(r.update_bandwidth, u);
         r.update_rounds.push_back(u);
     }

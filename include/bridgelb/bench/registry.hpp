@@ -61,7 +61,10 @@ struct RoundsResult {
     std::vector<double> update_rounds;                ///< bytes/s per round
     double roofline_bandwidth() const { return copy_bandwidth > update_bandwidth ? copy_bandwidth : update_bandwidth; }
 };
-RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels);
+/// `update_bytes`: the in-place stream's footprint — pass the kernel's own working set, so that
+/// both see the same share of the (here 480 MiB) last-level cache.
+RoundsResult time_against_copy(int rounds, const std::vector<std::function<double()>>& kernels,
+                               std::size_t update_bytes = std::size_t(1) << 29);
 
 }  // namespace bridgelb::bench
 

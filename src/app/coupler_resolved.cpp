@@ -108,6 +108,15 @@ public:
         fl.fill_flags(img.flags);
     }
 
+    void fill_pressure(std::vector<double>& pressure, std::vector<std::uint8_t>& flags) const override {
+        const auto& fl = *fs_.fluid;
+        const std::size_t n = std::size_t(s_.nx) * s_.ny * s_.nz;
+        pressure.resize(n), flags.resize(n);
+        fl.fill_density(pressure);
+        for (double& v : pressure) v = conv_.lattice_density_to_pressure(v);
+        fl.fill_flags(flags);
+    }
+
     void summarise(nlohmann::json& j) const override {
         j["coupling"]["forcing_sweeps"] = cp_.forcing().params().sweeps;
         j["coupling"]["internal_momentum"] = internal_;

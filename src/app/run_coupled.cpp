@@ -20,6 +20,7 @@
 #include "bridgelb/dem/setup.hpp"
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
+#include "bridgelb/study/fields.hpp"
 #include "bridgelb/study/monitors.hpp"
 #include "bridgelb/study/slot_frame.hpp"
 #include "bridgelb/study/snapshot.hpp"
@@ -363,10 +364,15 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     auto region_counts = [&](long long& wellbore, long long& fracture) {
         wellbore = (long long)snap.regions.wellbore, fracture = (long long)(snap.regions.fracture + snap.regions.lost);
     };
+    std::vector<double> pressure_buf;  // per monitor sample: the fracture's pressure drop
+    std::vector<std::uint8_t> flags_buf;
     auto monitor = [&] {
         snap = study::take_snapshot(p.frame, dem.particles(), dem.contacts(), bo, pair_gap);
         study::LossSample ls;
         ls.t = st.time, ls.q_out = st.q_loss, ls.passed_volume = st.cumulative_loss;
+        coupler->fill_pressure(pressure_buf, flags_buf);
+        ls.dp = study::fracture_pressure_drop(
+            p.frame, study::CellField{s.origin, conv.dx(), s.nx, s.ny, s.nz, pressure_buf, flags_buf});
         study::fill_grain_fields(ls, snap, std::size_t(lost()));
         const study::LossRow& row = st.loss->add(ls);
         if (std::isfinite(row.q_ratio)) last_ratio = row.q_ratio;

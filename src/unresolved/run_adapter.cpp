@@ -194,6 +194,14 @@ public:
         img.flags = flags_;
     }
 
+    void fill_pressure(std::vector<double>& pressure, std::vector<std::uint8_t>& flags) const override {
+        const std::int64_t C = fl_.cells();
+        pressure.resize(std::size_t(C));
+        for (std::int64_t l = 0; l < C; ++l)
+            pressure[l] = fl_.solid()[l] ? 0.0 : conv_.lattice_density_to_pressure(fl_.density()[l]);
+        flags = flags_;
+    }
+
     void summarise(nlohmann::json& j) const override {
         const auto& o = cpl_.options();
         j["unresolved"] = {{"drag", drag_law_name(o.law)},

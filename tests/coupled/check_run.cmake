@@ -46,4 +46,13 @@ else()
     message(FATAL_ERROR "${NAME}: expected grains injected (${injected}) and lost through the outlet (${lost})")
   endif()
   message(STATUS "${NAME}: ${injected} injected, ${present} present, ${lost} lost, ${other} out elsewhere")
+  # Pressure drop across the slot (mouth plane minus outlet plane, 2.9 mm apart): laminar flow of
+  # Q = 1.2e-7 m³/s through the 2 × 1.2 mm duct, μ = 0.01 Pa·s, series solution for a rectangular
+  # duct (White, Viscous Fluid Flow, 3rd ed., eq. 3-48; factor 0.626 at h/w = 0.6): 19.3 Pa.
+  # The grains in the slot only add resistance: accepted 0.9–1.6 × that.
+  string(JSON dp GET ${js} study final_dp_pa)
+  if(dp STREQUAL "" OR dp LESS 17.4 OR dp GREATER 30.9)
+    message(FATAL_ERROR "${NAME}: pressure drop across the slot ${dp} Pa outside [17.4, 30.9] (duct law 19.3 Pa)")
+  endif()
+  message(STATUS "${NAME}: pressure drop across the slot ${dp} Pa (duct law 19.3 Pa)")
 endif()

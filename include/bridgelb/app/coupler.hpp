@@ -85,6 +85,9 @@ public:
     /// Fills img's cell fields (velocity, pressure, density, solid fraction or void fraction,
     /// apparent viscosity where local) and flags; the driver sets geometry and metadata.
     virtual void fill_frame(const dem::System& dem, io::ImageData& img) const = 0;
+    /// Pressure (Pa, the dynamic pressure the fluid solves for) and flags (≠ 0: solid) of every
+    /// cell, laid out as lbm::Fluid::fill_density: the study's pressure drop across the fracture.
+    virtual void fill_pressure(std::vector<double>& pressure, std::vector<std::uint8_t>& flags) const = 0;
     /// Mode-specific entries of the run's JSON summary (coupling parameters, clamp counts).
     virtual void summarise(nlohmann::json& summary) const { (void)summary; }
     /// Stability bound of the resolved forcing at the last step (ibm::MultiDirectForcing::gain:

@@ -346,7 +346,17 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     study::BridgeOptions bo;
     bo.touch_tolerance = c.real("coupling.bridge_tolerance");
     const double pair_gap = c.real("coupling.bridge_tolerance");
-    if (!ck.restarting()) csv << "step," << study::LossMonitor::csv_header();
+    // After the monitor's columns, the flow out through every other open face (m³/s, > 0 leaving;
+    // an inflow is negative): where the mud that reaches the fracture comes from.
+    std::vector<int> other_open;
+    for (int f = 0; f < 6; ++f)
+        if (f != p.loss_face && open_face(p.face_type[f])) other_open.push_back(f);
+    if (!ck.restarting()) {
+        std::string h = study::LossMonitor::csv_header();
+        h.pop_back();  // its newline
+        for (int f : other_open) h += fmt::format(",q_{}_m3_s", kFaceNames[f]);
+        csv << "step," << h << "\n";
+    }
     if (ck.restarting()) keep_csv_rows_upto(opt.out_dir + "/" + name + "_grains.csv", ck.restart_driver().time_s, 1e-8, 1);
     std::ofstream grains_csv(opt.out_dir + "/" + name + "_grains.csv", ck.restarting() ? std::ios::app : std::ios::trunc);
     if (!ck.restarting()) grains_csv << "id,t_s,fx_N,fy_N,fz_N,x_m,y_m,z_m,d_m\n";
@@ -384,7 +394,10 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             st.bridge.grains = snap.bridges.bridges.empty() ? 0 : snap.bridges.bridges.front().grains;
             st.bridge.q_over_q0 = last_ratio;
         }
-        csv << st.step << "," << study::LossMonitor::csv_row(row);
+        std::string line = study::LossMonitor::csv_row(row);
+        line.pop_back();
+        for (int f : other_open) line += fmt::format(",{:.9g}", coupler->outflow(f));
+        csv << st.step << "," << line << "\n";
         csv.flush();
     };
     auto write_frame = [&](bool fluid, bool particles) {

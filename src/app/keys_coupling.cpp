@@ -35,6 +35,11 @@ void add_coupling_keys(Schema& s) {
                      "velocity of injected grains: the local fluid velocity, or dem.inject.speed along the inlet "
                      "direction",
                      "fluid", {"fluid", "inject"}));
+    s.add(string_key("coupling.inject_rate",
+                     "solids rate of the injector: concentration × dem.inject.speed × inlet area (\"speed\"), or "
+                     "concentration × the fluid's mean normal velocity over the inlet × area (\"fluid\": the stream "
+                     "carries that solids fraction of the mud that actually flows in; none while it flows out)",
+                     "speed", {"speed", "fluid"}));
     s.add(real_key("coupling.stop_after_bridge", "s",
                    "end the run this long after the first bridge forms (negative: run to simulation.end_time)", -1.0));
     s.add(real_key("coupling.plug_threshold", "1",

@@ -321,6 +321,8 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     const double rho_f = c.real("fluid.density");
     const double cv = coupler->uses_virtual_mass() ? c.real("coupling.virtual_mass") : 0.0;
     const bool inlet_fluid = c.str("coupling.inlet_velocity") == "fluid";
+    const bool rate_follows_fluid = c.str("coupling.inject_rate") == "fluid";
+    const std::vector<Vec3> inlet_points = st.injector ? st.injector->inlet_points() : std::vector<Vec3>{};
     const Vec3 g = dem.params().gravity;
     dem.set_time(0);
 
@@ -595,6 +597,11 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             changed |= removed > 0;
         }
         if (st.injector) {
+            if (rate_follows_fluid) {
+                double un = 0;
+                for (const Vec3& x : inlet_points) un += coupler->fluid_velocity(x).dot(st.injector->direction());
+                st.injector->set_speed(un / double(inlet_points.size()));
+            }
             const std::size_t before = P.size();
             const std::size_t added = st.injector->step(dem);
             if (added > 0) {

@@ -176,6 +176,25 @@ void Injector::restore(const State& s) {
     injected_ = s.injected;
 }
 
+std::vector<Vec3> Injector::inlet_points() const {
+    const Vec3 n = r_.direction, u = r_.axis_u, v = n.cross(u);
+    std::vector<Vec3> pts;
+    if (r_.radius > 0) {
+        constexpr int rings = 4, per_ring = 8;
+        for (int k = 0; k < rings; ++k)
+            for (int j = 0; j < per_ring; ++j) {
+                const double rr = r_.radius * std::sqrt((k + 0.5) / rings), a = 2 * M_PI * (j + 0.5 * (k % 2)) / per_ring;
+                pts.push_back(r_.centre + rr * (std::cos(a) * u + std::sin(a) * v));
+            }
+    } else {
+        constexpr int m = 6;
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j)
+                pts.push_back(r_.centre + r_.half_u * (2 * (i + 0.5) / m - 1) * u + r_.half_v * (2 * (j + 0.5) / m - 1) * v);
+    }
+    return pts;
+}
+
 double Injector::area() const { return r_.radius > 0 ? M_PI * r_.radius * r_.radius : 4 * r_.half_u * r_.half_v; }
 
 std::size_t Injector::step(System& sys) {

@@ -143,6 +143,49 @@ TEST(DemInject, StreamCarriesTheSetSolidsFlux) {
     EXPECT_NEAR(v / expect, 1.0, 0.02);
 }
 
+// coupling.inject_rate = "fluid": the driver sets the stream speed from the fluid each step.
+// The solids volume then follows the integral of that speed, and an outward flow injects none.
+TEST(DemInject, RateFollowsTheSpeedSetEachStep) {
+    Params p;
+    p.gravity.setZero();
+    System s(p);
+    const int a = s.add_species(grain("g"));
+    InjectRequest r;
+    r.centre = Vec3(0, 0, 0), r.direction = Vec3(1, 0, 0), r.axis_u = Vec3(0, 1, 0);
+    r.radius = 6e-3;
+    r.concentration = 0.05, r.speed = 0.5;
+    r.mix = {{a, 1.0, SizeDistribution::classes({0.5e-3}, {1.0}, SizeDistribution::Basis::Volume)}};
+    Injector inj(r);
+    inj.set_speed(-0.2);  // flowing out: nothing enters
+    for (int k = 0; k < 20; ++k) inj.step(s), s.advance(100, 1e-6);
+    inj.step(s);
+    EXPECT_EQ(s.particles().size(), 0u);
+    // Each step() books the time since the previous call at the speed set just before it.
+    double carried = 0, t_prev = s.time();
+    for (int k = 0; k < 100; ++k) {
+        const double u = 0.1 + 0.4 * (k % 2);  // alternating 0.1 / 0.5 m/s
+        inj.set_speed(u);
+        inj.step(s);
+        carried += u * (s.time() - t_prev), t_prev = s.time();
+        s.advance(100, 1e-6);
+    }
+    inj.set_speed(0.1);
+    inj.step(s);
+    carried += 0.1 * (s.time() - t_prev);
+    const double v = s.particles().size() * M_PI / 6 * std::pow(0.5e-3, 3);
+    EXPECT_NEAR(v / (r.concentration * carried * inj.area()), 1.0, 0.03);
+    // Sample points cover the disk: 32, all inside, their mean at the centre.
+    const auto pts = inj.inlet_points();
+    ASSERT_EQ(pts.size(), 32u);
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& x : pts) {
+        EXPECT_LT(x.norm(), r.radius);
+        EXPECT_NEAR(x.x(), 0.0, 1e-15);
+        mean += x / double(pts.size());
+    }
+    EXPECT_LT(mean.norm(), 1e-4 * r.radius);
+}
+
 TEST(DemExpansion, GrowsByTheTimeLawAfterActivation) {
     Params p;
     p.gravity.setZero();

@@ -61,6 +61,13 @@ public:
     std::size_t step(System& sys);
     std::size_t injected() const { return injected_; }
     double area() const;
+    /// Stream speed (m/s) for the following step() calls, e.g. the fluid's mean normal velocity
+    /// over the inlet, so that the solids rate is concentration × that flux; ≤ 0 injects nothing.
+    void set_speed(double speed) { r_.speed = speed > 0 ? speed : 0.0; }
+    /// Sample points over the inlet area (equal-area rings of a disk, a grid on a rectangle), for
+    /// averaging a field over it.
+    std::vector<Vec3> inlet_points() const;
+    const Vec3& direction() const { return r_.direction; }
 
     /// Running state, for checkpoints: the random stream (std::mt19937_64 as text) and the
     /// injection bookkeeping. restore() continues bitwise where state() was taken.

@@ -93,7 +93,7 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
     nlohmann::json m{{"loop", to_json(st)}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
     if (st.loss) m["loss_samples"] = loss_samples(*st.loss);
     d.monitors_json = m.dump();
-    if (st.injector) save_injector(*st.injector, d, d.monitors_json);
+    save_injectors(st.injectors, d, d.monitors_json);
     return ck.write(d, [&](io::CheckpointWriter& w) {
         auto g = w.part("dem");
         io::save_dem(g, dem.export_state());
@@ -111,7 +111,7 @@ void restore_coupled_run(const Checkpointing& ck, dem::System& dem, Coupler& cou
     const auto m = nlohmann::json::parse(d.monitors_json);
     from_json(m.at("loop"), st);
     if (st.loss && m.contains("loss_samples")) replay_loss_samples(*st.loss, m.at("loss_samples"));
-    if (st.injector) restore_injector(*st.injector, d, ck.restart().path());
+    restore_injectors(st.injectors, d, ck.restart().path());
 }
 
 std::string restored_pvd_entries(const Checkpointing& ck) {

@@ -229,25 +229,35 @@ std::string ResumablePvd::entries_json() const {
     return entries_;
 }
 
-void save_injector(const dem::Injector& inj, io::DriverState& d, std::string& monitors_json) {
-    const auto st = inj.state();
-    d.rng["dem.inject"] = st.rng;
+namespace {
+// Inlet 0 keeps the names of the single-inlet format, so older checkpoints still load.
+std::string inlet_rng_key(std::size_t k) { return k == 0 ? "dem.inject" : fmt::format("dem.inject.inlet{}", k); }
+std::string inlet_json_key(std::size_t k) { return k == 0 ? "inject" : fmt::format("inject_inlet{}", k); }
+}  // namespace
+
+void save_injectors(const std::vector<dem::Injector>& inj, io::DriverState& d, std::string& monitors_json) {
     auto m = nlohmann::json::parse(monitors_json);
-    m["inject"] = {{"last_t", st.last_t},
-                   {"debt", st.debt},
-                   {"pending_d", st.pending_d},
-                   {"pending_s", st.pending_s},
-                   {"injected", st.injected}};
+    for (std::size_t k = 0; k < inj.size(); ++k) {
+        const auto st = inj[k].state();
+        d.rng[inlet_rng_key(k)] = st.rng;
+        m[inlet_json_key(k)] = {{"last_t", st.last_t},
+                                {"debt", st.debt},
+                                {"pending_d", st.pending_d},
+                                {"pending_s", st.pending_s},
+                                {"injected", st.injected}};
+    }
     monitors_json = m.dump();
 }
 
-void restore_injector(dem::Injector& inj, const io::DriverState& d, const std::string& file) {
+void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d, const std::string& file) {
     const auto m = nlohmann::json::parse(d.monitors_json);
-    if (!d.rng.count("dem.inject") || !m.contains("inject"))
-        throw InputError(fmt::format("--restart: '{}' holds no injector state", file));
-    const auto& j = m.at("inject");
-    inj.restore({d.rng.at("dem.inject"), j.at("last_t"), j.at("debt"), j.at("pending_d"),
-                 j.at("pending_s"), j.at("injected")});
+    for (std::size_t k = 0; k < inj.size(); ++k) {
+        if (!d.rng.count(inlet_rng_key(k)) || !m.contains(inlet_json_key(k)))
+            throw InputError(fmt::format("--restart: '{}' holds no injector state for inlet {}", file, k));
+        const auto& j = m.at(inlet_json_key(k));
+        inj[k].restore({d.rng.at(inlet_rng_key(k)), j.at("last_t"), j.at("debt"), j.at("pending_d"),
+                        j.at("pending_s"), j.at("injected")});
+    }
 }
 
 int checkpoint_command(const std::string& action, const std::vector<std::string>& files) {

@@ -226,32 +226,36 @@ Prepared prepare(const config::Case& c, const LatticeSetup& s, const units::Conv
         n[a] = (f % 2) ? 1 : -1;
         p.dem.system->add_wall(geometry::make_half_space(n, (f % 2) ? p.box_hi[a] : -p.box_lo[a]));
     }
-    // Grains placed at the inlet must not overlap a wall: check the corners of the inlet area
+    // Grains placed at an inlet must not overlap a wall: check the corners of the inlet area
     // where the injector puts the centres of the largest grains.
-    if (c.flag("dem.inject.enabled")) {
-        Vec3 n = c.vec3("dem.inject.direction").normalized();
-        Vec3 u = c.vec3("dem.inject.axis");
+    auto check_inlet = [&](const std::string& sec) {
+        Vec3 n = c.vec3(sec + ".direction").normalized();
+        Vec3 u = c.vec3(sec + ".axis");
         u = (u - u.dot(n) * n).normalized();
-        const Vec3 v = n.cross(u), centre = c.vec3("dem.inject.centre");
-        const double r = p.d_max / 2, R = c.real("dem.inject.radius");
+        const Vec3 v = n.cross(u), centre = c.vec3(sec + ".centre");
+        const double r = p.d_max / 2, R = c.real(sec + ".radius");
         std::vector<Vec3> pts;
         if (R > 0) {
             for (int k = 0; k < 8; ++k)
                 pts.push_back(centre + (R - r) * (std::cos(k * M_PI / 4) * u + std::sin(k * M_PI / 4) * v) + r * n);
         } else {
-            const double hu = c.real("dem.inject.half_width") - r, hv = c.real("dem.inject.half_height") - r;
+            const double hu = c.real(sec + ".half_width") - r, hv = c.real(sec + ".half_height") - r;
             for (int a : {-1, 1})
                 for (int b : {-1, 1}) pts.push_back(centre + a * hu * u + b * hv * v + r * n);
         }
         for (const Vec3& x : pts) {
             const double d = wall_sdf(p, x);
             if (d > -r)
-                c.fail("dem.inject.centre",
+                c.fail(sec + ".centre",
                        fmt::format("a grain of d = {:.4g} mm injected at the inlet corner ({:.4g}, {:.4g}, {:.4g}) mm would "
-                                   "overlap a wall by {:.3g} mm: move dem.inject.centre into the fluid or shrink "
-                                   "dem.inject.half_width / half_height (or radius)",
-                                   p.d_max * 1e3, x.x() * 1e3, x.y() * 1e3, x.z() * 1e3, (d + r) * 1e3));
+                                   "overlap a wall by {:.3g} mm: move {}.centre into the fluid or shrink "
+                                   "{}.half_width / half_height (or radius)",
+                                   p.d_max * 1e3, x.x() * 1e3, x.y() * 1e3, x.z() * 1e3, (d + r) * 1e3, sec, sec));
         }
+    };
+    if (c.flag("dem.inject.enabled")) {
+        check_inlet("dem.inject");
+        for (std::size_t k = 0; k < c.count("dem.inject.inlet"); ++k) check_inlet(fmt::format("dem.inject.inlet[{}]", k));
     }
     const long long sub = c.integer("coupling.substeps");
     p.substeps = sub > 0 ? int(sub) : std::max(1, int(std::ceil(conv.dt() / p.dem.dt * (1 - 1e-12))));
@@ -278,7 +282,8 @@ int check_coupled_case(const config::Case& c, const LatticeSetup& s, const units
     check_coupler(mode, in);
     std::cout << fmt::format("  grains: d = {} … {} mm ({:.2f} … {:.2f} cells), {} inserted, injection {}\n", mm(p.d_min),
                              mm(p.d_max), p.d_min / conv.dx(), p.d_max / conv.dx(), p.dem.system->particles().size(),
-                             p.dem.injector ? "on" : "off");
+                             p.dem.injectors.empty() ? "off" : fmt::format("on ({} inlet{})", p.dem.injectors.size(),
+                                                                          p.dem.injectors.size() > 1 ? "s" : ""));
     std::cout << fmt::format("  DEM: {} substeps of {:.4g} s per fluid step (Rayleigh time {:.4g} s)\n", p.substeps,
                              conv.dt() / p.substeps, p.dem.step.rayleigh);
     std::cout << fmt::format("  loss rate through {}\n", kFaceNames[p.loss_face]);
@@ -304,7 +309,7 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
                                      mode));
 
     CoupledState st;
-    st.injector = std::move(p.dem.injector);
+    st.injectors = std::move(p.dem.injectors);
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -322,7 +327,8 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     const double cv = coupler->uses_virtual_mass() ? c.real("coupling.virtual_mass") : 0.0;
     const bool inlet_fluid = c.str("coupling.inlet_velocity") == "fluid";
     const bool rate_follows_fluid = c.str("coupling.inject_rate") == "fluid";
-    const std::vector<Vec3> inlet_points = st.injector ? st.injector->inlet_points() : std::vector<Vec3>{};
+    std::vector<std::vector<Vec3>> inlet_points;  // per injector, for coupling.inject_rate = "fluid"
+    for (const auto& inj : st.injectors) inlet_points.push_back(inj.inlet_points());
     const Vec3 g = dem.params().gravity;
     dem.set_time(0);
 
@@ -596,14 +602,15 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             for (auto id : gone) st.dv_prev.erase(id);
             changed |= removed > 0;
         }
-        if (st.injector) {
+        for (std::size_t k = 0; k < st.injectors.size(); ++k) {
+            auto& inj = st.injectors[k];
             if (rate_follows_fluid) {
                 double un = 0;
-                for (const Vec3& x : inlet_points) un += coupler->fluid_velocity(x).dot(st.injector->direction());
-                st.injector->set_speed(un / double(inlet_points.size()));
+                for (const Vec3& x : inlet_points[k]) un += coupler->fluid_velocity(x).dot(inj.direction());
+                inj.set_speed(un / double(inlet_points[k].size()));
             }
             const std::size_t before = P.size();
-            const std::size_t added = st.injector->step(dem);
+            const std::size_t added = inj.step(dem);
             if (added > 0) {
                 st.injected += (long long)added;
                 if (inlet_fluid)

@@ -49,7 +49,7 @@ int run_dem_case(const config::Case& c, const RunOptions& opt) {
         const auto& d = ck.restart_driver();
         const auto m = nlohmann::json::parse(d.monitors_json);
         frame = m.at("frame"), next_out = m.at("next_out"), frames = m.at("frames");
-        if (setup.injector) restore_injector(*setup.injector, d, opt.restart);
+        restore_injectors(setup.injectors, d, opt.restart);
         keep_csv_rows_upto(dir + "/" + name + "-dem.csv", s.time(), 1e-8);
         std::cout << fmt::format("restarted from {} at t = {:.6g} s (step {})\n", opt.restart, s.time(), s.steps());
     }
@@ -73,7 +73,7 @@ int run_dem_case(const config::Case& c, const RunOptions& opt) {
     auto checkpoint = [&] {
         auto d = ck.driver_state(s.steps(), s.time());
         d.monitors_json = nlohmann::json{{"frame", frame}, {"next_out", next_out}, {"frames", frames}}.dump();
-        if (setup.injector) save_injector(*setup.injector, d, d.monitors_json);
+        save_injectors(setup.injectors, d, d.monitors_json);
         return ck.write(d, [&](io::CheckpointWriter& w) {
             auto g = w.part("dem");
             io::save_dem(g, s.export_state());
@@ -91,7 +91,7 @@ int run_dem_case(const config::Case& c, const RunOptions& opt) {
     double next_progress = 0;
     while (s.time() < setup.end_time - 0.5 * dt) {
         const int n = int(std::min<double>(chunk, std::ceil((setup.end_time - s.time()) / dt - 1e-9)));
-        if (setup.injector) setup.injector->step(s);
+        for (auto& inj : setup.injectors) inj.step(s);
         s.advance(n, dt);
         psteps += std::int64_t(n) * std::int64_t(s.particles().size());
         if (setup.remove_outside) {

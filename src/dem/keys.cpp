@@ -115,6 +115,19 @@ void add_dem_keys(Schema& s) {
     s.add(real_key("dem.inject.stop", "s", "injection end", 1e30, 0, kInf));
     s.add(names_key("dem.inject.species", "species to inject (default: all)"));
     s.add(real_array_key("dem.inject.species_fractions", "1", "share of each injected species by volume (sum 1; default equal)", std::nullopt));
+    // Further inlets of the same stream ([[dem.inject.inlet]]): e.g. both ends of a pipe that
+    // both feed a fracture.
+    const std::string inlet = "dem.inject.inlet[].";
+    Key ic = vec3_key(inlet + "centre", "m", "centre of a further inlet of the [dem.inject] stream (same concentration, mix and window)", std::nullopt);
+    ic.required = true;
+    s.add(ic);
+    Key id = vec3_key(inlet + "direction", "1", "flow direction through this inlet", std::nullopt);
+    id.required = true;
+    s.add(id);
+    s.add(vec3_key(inlet + "axis", "1", "in-plane axis of a rectangular inlet", std::vector<double>{0, 1, 0}));
+    s.add(real_key(inlet + "half_width", "m", "rectangular inlet: half size along axis", 1e-3, 0, kInf));
+    s.add(real_key(inlet + "half_height", "m", "rectangular inlet: half size across axis", 1e-3, 0, kInf));
+    s.add(real_key(inlet + "radius", "m", "circular inlet radius (0: rectangular)", 0.0, 0, kInf));
 }
 
 }  // namespace

@@ -192,7 +192,16 @@ CaseSetup setup_from_case(const config::Case& c) {
         r.start = c.real("dem.inject.start"), r.stop = c.real("dem.inject.stop");
         r.mix = read_mix(c, s, "dem.inject", psd);
         r.seed = seed + 1;
-        out.injector.emplace(r);
+        out.injectors.emplace_back(r);
+        // Further inlets of the same stream, each with its own random sequence.
+        for (std::size_t k = 0; k < c.count("dem.inject.inlet"); ++k) {
+            const std::string p = fmt::format("dem.inject.inlet[{}].", k);
+            InjectRequest rk = r;
+            rk.centre = c.vec3(p + "centre"), rk.direction = c.vec3(p + "direction"), rk.axis_u = c.vec3(p + "axis");
+            rk.half_u = c.real(p + "half_width"), rk.half_v = c.real(p + "half_height"), rk.radius = c.real(p + "radius");
+            rk.seed = seed + 2 + k;
+            out.injectors.emplace_back(rk);
+        }
     }
     out.dt = c.real("dem.dt");
     out.end_time = c.real("dem.end_time");

@@ -88,8 +88,9 @@ class ResumablePvd {
 
 /// The injector's random stream goes to d.rng["dem.inject"], its bookkeeping to
 /// monitors["inject"]; restore_injector reads them back (InputError when absent).
-void save_injector(const dem::Injector& inj, io::DriverState& d, std::string& monitors_json);
-void restore_injector(dem::Injector& inj, const io::DriverState& d, const std::string& file);
+/// Further inlets (k ≥ 1) go to d.rng["dem.inject.inlet<k>"] and monitors["inject_inlet<k>"].
+void save_injectors(const std::vector<dem::Injector>& inj, io::DriverState& d, std::string& monitors_json);
+void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d, const std::string& file);
 
 struct CoupledState;
 class Coupler;

@@ -36,7 +36,7 @@ struct BridgeRecord {
 struct CoupledState {
     long long step = 0;
     double time = 0;                          ///< s
-    std::optional<dem::Injector> injector;    ///< holds the injection RNG and its debt
+    std::vector<dem::Injector> injectors;     ///< one per inlet: the injection RNG and its debt
     std::array<long long, 6> left{};          ///< grains removed through each domain face
     long long injected = 0;
     double q0 = 0;                            ///< reference loss rate (clean mud), m³/s

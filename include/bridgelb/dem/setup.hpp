@@ -12,7 +12,7 @@ namespace bridgelb::dem {
 
 struct CaseSetup {
     std::unique_ptr<System> system;
-    std::optional<Injector> injector;
+    std::vector<Injector> injectors;  ///< [dem.inject], then each [[dem.inject.inlet]]
     double dt = 1e-6, end_time = 0, output_interval = 0;
     Vec3 lo, hi;  ///< domain box
     bool remove_outside = true;

@@ -18,6 +18,7 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/output.hpp"
 #include "bridgelb/dem/setup.hpp"
+#include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/study/monitors.hpp"
@@ -515,11 +516,13 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             const double vol = 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
             Vec3 f = fh[i], t = th[i];
             if (!coupler->loads_include_buoyancy()) f -= rho_f * vol * g;
-            if (cv > 0 && !P.fixed[i]) {
+            // C_V < 0: the per-grain default of ibm/motion.hpp (stable for ρ_p/ρ_f 0.3 … 10).
+            const double cvi = cv < 0 ? ibm::auto_virtual_mass(P.m[i] / (vol * rho_f)) : cv;
+            if (cvi > 0 && !P.fixed[i]) {
                 // Eigen vectors are not zeroed by default: a new grain starts with no history.
                 auto& mem = st.dv_prev.try_emplace(P.id[i], Vec3::Zero(), Vec3::Zero()).first->second;
-                const double m = P.m[i], ma = cv * rho_f * vol;
-                const double I = 1.0 / P.inv_i[i], ia = cv * rho_f / (m / vol) * I;
+                const double m = P.m[i], ma = cvi * rho_f * vol;
+                const double I = 1.0 / P.inv_i[i], ia = cvi * rho_f / (m / vol) * I;
                 const Vec3 dv = (dt * (f + m * g) + ma * mem.first) / (m + ma);
                 const Vec3 dw = (dt * t + ia * mem.second) / (I + ia);
                 f += ma * (mem.first - dv) / dt;
@@ -544,7 +547,7 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
                     P.id[i], mm(2 * P.r[i]), st.step, st.time, P.v[i].norm(), mm(P.x[i].x()), mm(P.x[i].y()),
                     mm(P.x[i].z()), P.coordination[i], p.substeps, gain_note(), opt.out_dir));
             }
-            if (cv > 0) st.dv_prev[P.id[i]] = {P.v[i] - v0[i], P.w[i] - w0[i]};
+            if (cv != 0) st.dv_prev[P.id[i]] = {P.v[i] - v0[i], P.w[i] - w0[i]};
         }
         // 5: grains leaving through an open face; new grains at the inlet.
         bool changed = false;

@@ -139,7 +139,7 @@ validation::Result momentum_balance() {
     r.extra["P0"] = {P0[0], P0[1], P0[2]};
     r.extra["sum_grain_momentum_magnitudes"] = pmag;
     r.extra["fluid_momentum_end"] = {fl_end[0], fl_end[1], fl_end[2]};
-    r.extra["virtual_mass_CV"] = s[0].virtual_mass;
+    r.extra["virtual_mass_CV"] = s[0].cv();
     r.extra["contact"] = "linear spring, minimum image, contact time 20 steps (local to this case)";
     return r;
 }

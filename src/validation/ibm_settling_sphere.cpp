@@ -110,7 +110,7 @@ validation::Result settling_sphere() {
                           {"nu_lat", nu}, {"tau", 3 * nu + 0.5}, {"g_lat", g_lat}, {"steps", n}};
     r.extra["release_centre_height_m"] = z0;
     r.extra["retraction_dx"] = cp.forcing().params().retraction;
-    r.extra["virtual_mass_CV"] = s.virtual_mass;
+    r.extra["virtual_mass_CV"] = s.cv();
     return r;
 }
 

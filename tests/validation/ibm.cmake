@@ -7,4 +7,5 @@
 # with BRIDGELB_LIGHT_SPHERE_TWIN=1), powerlaw-sphere-drag (3 steady runs, ~100 s).
 bridgelb_add_validation(marker-slip TIMEOUT 120)
 bridgelb_add_validation(momentum-balance TIMEOUT 120)
+bridgelb_add_validation(density-ratio-stability TIMEOUT 120)
 bridgelb_add_validation(sphere-array-retraction TIMEOUT 300)

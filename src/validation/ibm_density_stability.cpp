@@ -1,0 +1,152 @@
+// Validation (cheap, ctest): a free resolved sphere at particle/fluid density ratios 0.3, 0.58
+// (SMP grains in 2000 kg/m³ mud) and 10, released from rest in a closed box under gravity,
+// with the DEFAULT enclosed-fluid treatment of ibm/coupling.hpp and ibm/motion.hpp (Breugem
+// 2012 enclosed-fluid momentum; virtual mass C_V of Schwarz, Kempe & Fröhlich 2015 at its
+// default). Issue 5 asks that ratios 0.3 … 10 be stable. Pass, for every ratio: the run stays
+// finite for the whole window, the speed never exceeds 1.5 × the unbounded Clift terminal
+// speed (a divergence of the explicit coupling grows step to step without bound, see
+// docs/validation/ibm.md, density-ratio-stability), the sphere stays on the axis (drift < d/4)
+// and the step-to-step sawtooth of the velocity over the last quarter of the run is below 1 %
+// of the speed (a decaying or absent oscillation; a growing one fails).
+// Lattice: d = 8 dx, box 4d × 4d × 8d, walls on all faces, TRT ν = 0.02 (τ = 0.56, the
+// smallest τ of the resolved cases, where the coupling is least damped), g per ratio such that
+// the unbounded Clift terminal speed is 0.05 (Re 20); start 2 d from the bottom (rising) or
+// the top (falling); 600 steps (≈ 4 d of travel, past the transient in which the explicit
+// coupling diverges: 13–200 steps when C_V is too small).
+// Diagnostics (not in the ctest): BRIDGELB_STABILITY_CV (C_V for every ratio), _RHO (one ratio),
+// _D (diameter), _NU, _STEPS.
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <vector>
+
+#include "bridgelb/ibm/coupling.hpp"
+#include "bridgelb/ibm/motion.hpp"
+#include "bridgelb/lbm/fluid.hpp"
+#include "bridgelb/validation/registry.hpp"
+
+namespace {
+using namespace bridgelb;
+using ibm::operator+;
+
+double cd_clift(double re) {
+    if (re <= 20) return 24 / re * (1 + 0.1315 * std::pow(re, 0.82 - 0.05 * std::log10(re)));
+    return 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
+}
+
+double env_or(const char* name, double def) {
+    const char* s = std::getenv(name);
+    return s ? std::atof(s) : def;
+}
+
+struct StabRun {
+    double density = 0, cv = 0;
+    bool finite = true;
+    long long steps = 0, diverged_at = -1;
+    double u_max = 0, u_end = 0, drift = 0, sawtooth = 0;
+};
+
+StabRun run_one(double density, double d, double nu, long long n_steps, double u_target) {
+    StabRun r;
+    r.density = density;
+    const int nx = int(std::lround(4 * d)), nz = int(std::lround(8 * d));
+    lbm::Fluid<> fl(nx, nx, nz);
+    fl.set_viscosity(nu);
+    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
+    for (int f = 0; f < 6; ++f) fl.set_face(lbm::Face(f), lbm::FaceCondition::wall());
+    fl.initialise(1.0, {0, 0, 0});
+    ibm::Sphere s;
+    s.radius = 0.5 * d, s.density = density;
+    if (std::getenv("BRIDGELB_STABILITY_CV")) s.virtual_mass = env_or("BRIDGELB_STABILITY_CV", 1);
+    r.cv = s.cv();
+    const int up = density < 1 ? +1 : -1;
+    const double re = u_target * d / nu, drho = std::max(std::abs(density - 1), 1e-3);
+    const double g = 3.0 * cd_clift(re) * u_target * u_target / (4.0 * drho * d);
+    const double xc = 0.5 * nx - 0.5;
+    s.x = {xc, xc, (up > 0 ? 2 * d : nz - 2 * d) - 0.5};
+    const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
+    const ibm::V3 Fg{0, 0, -(density - 1.0) * V * g};
+    ibm::ResolvedCoupling cp;
+    ibm::Body b{s.x, s.v, s.w, s.radius};
+    cp.initialise(fl, std::span<const ibm::Body>(&b, 1));
+    ibm::V3 F, T;
+    std::vector<double> u;
+    for (long long n = 0; n < n_steps; ++n) {
+        b = {s.x, s.v, s.w, s.radius};
+        cp.before_fluid(fl, std::span<const ibm::Body>(&b, 1));
+        fl.step();
+        cp.after_fluid(fl, std::span<const ibm::Body>(&b, 1), std::span<ibm::V3>(&F, 1),
+                       std::span<ibm::V3>(&T, 1));
+        ibm::advance(s, F + Fg, T);
+        r.steps = n + 1;
+        const double un = up * s.v[2];
+        if (!std::isfinite(un) || std::abs(un) > 1.5 * u_target) {
+            r.finite = false, r.diverged_at = n + 1;
+            break;
+        }
+        u.push_back(un);
+        r.u_max = std::max(r.u_max, un);
+        r.drift = std::max(r.drift, std::hypot(s.x[0] - xc, s.x[1] - xc));
+        const double gap = up > 0 ? nz - (s.x[2] + 0.5) - 0.5 * d : (s.x[2] + 0.5) - 0.5 * d;
+        if (gap < 0.5 * d) break;  // the end wall, not the coupling, would decide from here
+    }
+    if (r.finite && u.size() > 8) {
+        // rms of the second difference (the step-to-step sawtooth of an oscillating explicit
+        // coupling) over the last quarter, relative to the speed there
+        const std::size_t i0 = 3 * u.size() / 4;
+        double s2 = 0, su = 0;
+        for (std::size_t i = std::max<std::size_t>(i0, 2); i < u.size(); ++i)
+            s2 += std::pow(u[i] - 2 * u[i - 1] + u[i - 2], 2), su += std::abs(u[i]);
+        const double n = double(u.size() - std::max<std::size_t>(i0, 2));
+        r.sawtooth = std::sqrt(s2 / n) / std::max(su / n, 1e-30);
+        r.u_end = u.back();
+    }
+    return r;
+}
+
+validation::Result density_stability() {
+    const double d = env_or("BRIDGELB_STABILITY_D", 8), nu = env_or("BRIDGELB_STABILITY_NU", 0.02);
+    const long long steps = std::llround(env_or("BRIDGELB_STABILITY_STEPS", 600));
+    std::vector<double> ratios{0.3, 0.58, 10};
+    if (std::getenv("BRIDGELB_STABILITY_RHO")) ratios = {env_or("BRIDGELB_STABILITY_RHO", 1)};
+    const double u_target = 0.05;
+    bool pass = true;
+    double worst_saw = 0;
+    nlohmann::json runs = nlohmann::json::array();
+    for (double rho : ratios) {
+        const StabRun r = run_one(rho, d, nu, steps, u_target);
+        const bool ok = r.finite && r.drift < 0.25 * d && r.sawtooth < 0.01;
+        pass = pass && ok;
+        worst_saw = std::max(worst_saw, r.finite ? r.sawtooth : 1.0);
+        runs.push_back({{"density_ratio", rho},
+                        {"virtual_mass_CV", r.cv},
+                        {"stable", r.finite},
+                        {"diverged_at_step", r.diverged_at},
+                        {"steps", r.steps},
+                        {"u_max_over_u_Clift", r.u_max / u_target},
+                        {"u_end_over_u_Clift", r.u_end / u_target},
+                        {"lateral_drift_dx", r.drift},
+                        {"sawtooth_rel", r.sawtooth},
+                        {"pass", ok}});
+    }
+    validation::Result res;
+    res.name = "density-ratio-stability";
+    res.quantity = "worst step-to-step velocity sawtooth (rms second difference / speed) over "
+                   "rho_p/rho_f = 0.3, 0.58, 10 with the default enclosed-fluid treatment";
+    res.value = worst_saw;
+    res.reference = 0;
+    res.rel_error = worst_saw;
+    res.tolerance = 0.01;
+    res.pass = pass;
+    res.source = "issue 5 (stable for rho_p/rho_f 0.3 ... 10); scheme: Breugem 2012, Schwarz, "
+                 "Kempe & Froehlich 2015 (docs/validation/ibm.md, density-ratio-stability)";
+    res.extra["runs"] = runs;
+    res.extra["lattice"] = {{"d_cells", d}, {"nu", nu}, {"tau", 3 * nu + 0.5}, {"steps", steps}};
+    return res;
+}
+
+BRIDGELB_VALIDATION("density-ratio-stability",
+                    "free IBM sphere at rho_p/rho_f = 0.3, 0.58, 10 with the default virtual mass: "
+                    "stable (finite, no growing step-to-step oscillation)",
+                    density_stability);
+}  // namespace

@@ -130,16 +130,15 @@ def main(src, out):
         d = np.genfromtxt(p, delimiter=",", names=True, dtype=None, encoding=None)
         fig, ax = plt.subplots(figsize=(5, 3.5))
         for tag, lab in (("light", "ρ_p/ρ_f = 0.5, rising"), ("heavy", "ρ_p/ρ_f = 1.5, falling (twin)")):
-            m = d["case"] == tag
-            if m.any():
-                ax.plot(d["travel_over_d"][m], d["u_over_uinf"][m], "-", label=lab)
-        fw = d["u_over_uinf"][d["case"] == "reference"][0]
+            for w in sorted(set(d["W_over_d"][d["case"] == tag])):
+                m = (d["case"] == tag) & (d["W_over_d"] == w)
+                ax.plot(d["travel_over_d"][m], d["u_over_uinf"][m], "-" if tag == "light" else "--",
+                        label=f"{lab}, W = {w:.0f} d")
         ax.axhline(1, color="k", ls=":", label="Clift, unbounded")
-        ax.axhline(fw, color="k", ls="--", label="× Di Felice wall factor")
-        ax.axhspan(0.9 * fw, 1.1 * fw, color="k", alpha=0.1, label="±10 %")
+        ax.axhspan(0.9, 1.1, color="k", alpha=0.1, label="±10 %")
         ax.set_xlabel("distance travelled / d")
         ax.set_ylabel("u / u_∞ (Clift)")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ibm-light-sphere.png"), dpi=120)
 

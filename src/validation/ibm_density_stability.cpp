@@ -17,6 +17,7 @@
 // _D (diameter), _NU, _STEPS.
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <vector>
 
@@ -44,6 +45,7 @@ struct StabRun {
     bool finite = true;
     long long steps = 0, diverged_at = -1;
     double u_max = 0, u_end = 0, drift = 0, sawtooth = 0;
+    std::vector<double> u;  ///< speed along the motion, per step
 };
 
 StabRun run_one(double density, double d, double nu, long long n_steps, double u_target) {
@@ -101,6 +103,7 @@ StabRun run_one(double density, double d, double nu, long long n_steps, double u
         r.sawtooth = std::sqrt(s2 / n) / std::max(su / n, 1e-30);
         r.u_end = u.back();
     }
+    r.u = std::move(u);
     return r;
 }
 
@@ -113,8 +116,16 @@ validation::Result density_stability() {
     bool pass = true;
     double worst_saw = 0;
     nlohmann::json runs = nlohmann::json::array();
+    std::ofstream csv;
+    if (auto dir = validation::output_dir(); !dir.empty()) {
+        csv.open(dir + "/ibm-density-ratio-stability.csv");
+        csv << "density_ratio,virtual_mass_CV,step,u_over_u_Clift\n";
+    }
     for (double rho : ratios) {
         const StabRun r = run_one(rho, d, nu, steps, u_target);
+        if (csv)
+            for (std::size_t i = 0; i < r.u.size(); ++i)
+                csv << rho << "," << r.cv << "," << i + 1 << "," << r.u[i] / u_target << "\n";
         const bool ok = r.finite && r.drift < 0.25 * d && r.sawtooth < 0.01;
         pass = pass && ok;
         worst_saw = std::max(worst_saw, r.finite ? r.sawtooth : 1.0);

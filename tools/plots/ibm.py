@@ -2,7 +2,7 @@
 """Plots of the IBM validation series: /usr/bin/python3 tools/plots/ibm.py CSV_DIR OUT_DIR.
 Reads ibm-sphere-array-drag.csv, ibm-sphere-array-retraction.csv, ibm-marker-slip.csv,
 ibm-momentum-balance.csv, ibm-settling-sphere*.csv, ibm-sphere-drag-re*.csv,
-ibm-light-sphere.csv, ibm-lubrication.csv, ibm-powerlaw-sphere-drag.csv (those present)
+ibm-light-sphere.csv, ibm-density-ratio-stability.csv, ibm-lubrication.csv, ibm-powerlaw-sphere-drag.csv (those present)
 written by `bridgelb validate` with BRIDGELB_VALIDATION_OUT=CSV_DIR; writes OUT_DIR/ibm-*.png."""
 import glob
 import os
@@ -141,6 +141,21 @@ def main(src, out):
         ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ibm-light-sphere.png"), dpi=120)
+
+    p = os.path.join(src, "ibm-density-ratio-stability.csv")
+    if os.path.exists(p):
+        d = read(p)
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        for r in sorted(set(d["density_ratio"])):
+            m = d["density_ratio"] == r
+            ax.plot(d["step"][m], d["u_over_u_Clift"][m], "-",
+                    label=f"ρ_p/ρ_f = {r:g}, C_V = {d['virtual_mass_CV'][m][0]:.2f}")
+        ax.set_xlabel("step")
+        ax.set_ylabel("speed / u_Clift,∞")
+        ax.set_title("default virtual mass, d = 8 dx, τ = 0.56, box 4d × 4d × 8d", fontsize=8)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "ibm-density-ratio-stability.png"), dpi=120)
 
     p = os.path.join(src, "ibm-lubrication.csv")
     if os.path.exists(p):

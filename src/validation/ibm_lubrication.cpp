@@ -21,10 +21,14 @@
 // that value (±0.05 dx) and all three runs are within 10 % with it. The lattice force jitters
 // as markers cross cells, so each gap's value is the mean over ±0.1 h of travel.
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 #include <numbers>
 
 #include "bridgelb/ibm/coupling.hpp"
+#include "bridgelb/ibm/hydrodynamic_radius.hpp"
 #include "bridgelb/ibm/lubrication.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
@@ -36,18 +40,20 @@ using namespace bridgelb::ibm;
 constexpr double kGaps[] = {0.25, 0.2, 0.15, 0.1, 0.075, 0.05};  // h/d
 
 struct PairRun {
-    double a = 0, nu = 0, v = 0;
+    double a = 0, nu = 0, v = 0, delta = 0;  // delta: hydrodynamic radius offset at this τ (dx)
     int nx = 0, ny = 0, nz = 0;
     std::vector<double> h, f_res;  // gap (dx), resolved force opposing the motion / (6π μ a v)
 };
 
 PairRun run_pair(double a, double nu, double v) {
     PairRun r;
-    r.a = a, r.nu = nu, r.v = v;
+    r.a = a, r.nu = nu, r.v = v, r.delta = hydrodynamic_offset(3 * nu + 0.5);
     r.nx = int(std::lround(80 * a / 6)), r.ny = r.nz = int(std::lround(48 * a / 6));
     lbm::Fluid<> fl(r.nx, r.ny, r.nz);
     fl.set_viscosity(nu);
-    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
+    // BRIDGELB_LUBRICATION_LAMBDA (diagnostic): the TRT magic parameter, default 3/16
+    const char* lam = std::getenv("BRIDGELB_LUBRICATION_LAMBDA");
+    fl.set_collision(lbm::CollisionKind::trt, lam ? std::atof(lam) : 3.0 / 16.0);
     fl.initialise(1.0, {0, 0, 0});
     const double xc = 0.5 * r.nx - 0.5, yc = 0.5 * r.ny - 0.5, zc = 0.5 * r.nz - 0.5;
     const double h0 = 1.5 * a, h_end = 0.095 * a;  // start at h/d = 0.75
@@ -58,7 +64,9 @@ PairRun run_pair(double a, double nu, double v) {
         bodies[1] = {{xc + a + 0.5 * h, yc, zc}, {-v, 0, 0}, {0, 0, 0}, a};
     };
     place();
-    ResolvedCoupling cp;
+    ForcingParams fp;  // BRIDGELB_LUBRICATION_SWEEPS (diagnostic): forcing sweeps, default 2
+    if (const char* ns = std::getenv("BRIDGELB_LUBRICATION_SWEEPS")) fp.sweeps = std::atoi(ns);
+    ResolvedCoupling cp(fp);
     cp.initialise(fl, std::span<const Body>(bodies));
     std::vector<V3> F(2), T(2);
     const double unit = 6 * std::numbers::pi * nu * a * v;  // μ = ν (ρ = 1)
@@ -79,28 +87,34 @@ struct Eval {
 };
 
 /// Total force (resolved + correction with cut-off hc) against the law, C fitted at h = a.
-Eval evaluate(const PairRun& r, double hc) {
+/// effective = true: gap and radius of the hydrodynamic surface, h = h_nominal − 2δ(τ),
+/// a_h = a + δ(τ) (ibm/hydrodynamic_radius.hpp), in the law, the correction and the reported h;
+/// false: the nominal surface (δ = 0), as before.
+Eval evaluate(const PairRun& r, double hc, bool effective = true) {
     LubricationParams lp;
     lp.cutoff = hc;
+    const double delta = effective ? r.delta : 0.0, ah = r.a + delta;
     const double unit = 6 * std::numbers::pi * r.nu * r.a * r.v;
+    auto gap = [&](std::size_t i) { return r.h[i] - 2 * delta; };
     auto total = [&](std::size_t i) {
-        return r.f_res[i] + lubrication_force(r.nu, r.a, r.a, r.h[i], 2 * r.v, lp) / unit;
+        return r.f_res[i] + lubrication_force(r.nu, ah, ah, gap(i), 2 * r.v, lp) / unit;
     };
     auto mean_at = [&](double hq) {
         double s = 0;
         int n = 0;
         for (std::size_t i = 0; i < r.h.size(); ++i)
-            if (std::abs(r.h[i] - hq) <= 0.1 * hq) s += total(i), ++n;
+            if (std::abs(gap(i) - hq) <= 0.1 * hq) s += total(i), ++n;
         return n ? s / n : std::nan("");
     };
     auto mean_res = [&](double hq) {
         double s = 0;
         int n = 0;
         for (std::size_t i = 0; i < r.h.size(); ++i)
-            if (std::abs(r.h[i] - hq) <= 0.1 * hq) s += r.f_res[i], ++n;
+            if (std::abs(gap(i) - hq) <= 0.1 * hq) s += r.f_res[i], ++n;
         return n ? s / n : std::nan("");
     };
-    auto leading = [&](double hq) { return r.a / (2 * hq) + 0.45 * std::log(r.a / hq); };
+    // law for spheres of radius a_h, in units of 6π μ a v (nominal a)
+    auto leading = [&](double hq) { return ah / r.a * (ah / (2 * hq) + 0.45 * std::log(ah / hq)); };
     Eval e;
     e.C = mean_at(r.a) - leading(r.a);
     for (double hd : kGaps) {
@@ -114,18 +128,28 @@ Eval evaluate(const PairRun& r, double hc) {
              {"resolved_only", mean_res(hq)},
              {"reference", ref},
              {"rel_error", err},
-             {"lubrication_added", lubrication_force(r.nu, r.a, r.a, hq, 2 * r.v, lp) / unit}});
+             {"lubrication_added", lubrication_force(r.nu, ah, ah, hq, 2 * r.v, lp) / unit}});
     }
     return e;
 }
 
 validation::Result lubrication() {
-    const PairRun runs[3] = {run_pair(6, 1.0 / 6.0, 0.001), run_pair(8, 1.0 / 6.0, 0.001),
-                             run_pair(6, 0.05, 0.001)};
+    // BRIDGELB_LUBRICATION_RUNS (diagnostic): run only these of the three (e.g. "2"); the case
+    // then does not pass, the calibration needing run 0.
+    bool want[3] = {true, true, true};
+    if (const char* sel = std::getenv("BRIDGELB_LUBRICATION_RUNS"))
+        for (int i = 0; i < 3; ++i) want[i] = std::string(sel).find(char('0' + i)) != std::string::npos;
+    // BRIDGELB_LUBRICATION_V (diagnostic): approach speed of each sphere, default 0.001
+    const char* venv = std::getenv("BRIDGELB_LUBRICATION_V");
+    const double v_approach = venv ? std::atof(venv) : 0.001;
+    const double spec[3][2] = {{6, 1.0 / 6.0}, {8, 1.0 / 6.0}, {6, 0.05}};
+    std::vector<PairRun> runs(3);
+    for (int i = 0; i < 3; ++i)
+        if (want[i]) runs[i] = run_pair(spec[i][0], spec[i][1], v_approach);
     // calibration: h_c on the first run
     double hc_best = 0, worst_best = 1e9;
     nlohmann::json scan = nlohmann::json::array();
-    for (int k = 0; k <= 40; ++k) {
+    for (int k = 0; k <= 40 && want[0]; ++k) {
         const double hc = 0.4 + 0.05 * k;
         const double w = evaluate(runs[0], hc).worst;
         scan.push_back({{"cutoff_dx", hc}, {"worst_rel_error", w}});
@@ -137,11 +161,13 @@ validation::Result lubrication() {
     std::ofstream csv;
     if (auto dir = validation::output_dir(); !dir.empty()) {
         csv.open(dir + "/ibm-lubrication.csv");
-        csv << "run,a_dx,tau,gap_over_d,F_total,F_resolved,F_reference\n";
+        csv << "run,a_dx,tau,offset_dx,gap_over_d,F_total,F_resolved,F_reference\n";
     }
     for (int i = 0; i < 3; ++i) {
+        if (!want[i]) continue;
         const Eval e = evaluate(runs[i], hc_def);
         const Eval old = evaluate(runs[i], 2.0);
+        const Eval nominal = evaluate(runs[i], hc_def, false);
         worst = std::max(worst, e.worst);
         // best cut-off of this run alone (information: how far the calibration transfers)
         double hb = 0, wb = 1e9;
@@ -155,12 +181,15 @@ validation::Result lubrication() {
                        {"C_fitted_at_h_eq_a", e.C},
                        {"worst_rel_error", e.worst},
                        {"worst_rel_error_cutoff_2dx", old.worst},
+                       {"hydrodynamic_offset_dx", runs[i].delta},
+                       {"worst_rel_error_nominal_gap", nominal.worst},
+                       {"gaps_nominal", nominal.rows},
                        {"own_best_cutoff_dx", hb},
                        {"own_best_worst", wb},
                        {"gaps", e.rows}});
         if (csv)
             for (auto& row : e.rows)
-                csv << i << "," << runs[i].a << "," << 3 * runs[i].nu + 0.5 << ","
+                csv << i << "," << runs[i].a << "," << 3 * runs[i].nu + 0.5 << "," << runs[i].delta << ","
                     << row["gap_over_d"].get<double>() << "," << row["F_over_6pimuav"].get<double>()
                     << "," << row["resolved_only"].get<double>() << ","
                     << row["reference"].get<double>() << "\n";
@@ -172,7 +201,7 @@ validation::Result lubrication() {
         worst, 0.0, 0.10,
         "Cox 1974; Jeffrey 1982; Jeffrey & Onishi 1984 (leading near-contact terms); C "
         "fitted at h = a");
-    r.pass = r.pass && std::abs(hc_def - hc_best) <= 0.05 + 1e-9;
+    r.pass = r.pass && want[0] && want[1] && want[2] && std::abs(hc_def - hc_best) <= 0.05 + 1e-9;
     r.extra["cutoff_default_dx"] = hc_def;
     r.extra["cutoff_calibrated_dx"] = hc_best;
     r.extra["calibration_scan"] = scan;

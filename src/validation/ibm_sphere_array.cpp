@@ -188,22 +188,23 @@ validation::Result sphere_array_retraction() {
 }
 
 // sphere-array-tau (diagnostic, reported, not gated): the retraction was calibrated at τ = 1;
-// the settling sphere runs at τ = 0.624 and the light sphere at 0.56. The effective radius of
+// the settling sphere runs at τ = 0.624, the light sphere at 0.56 and the lubrication test at
+// 0.65. The effective radius of
 // an IB sphere depends on τ through the Guo-forced velocity the markers see, so K of the SC
-// array c = 0.125 at d ≈ 12 dx (L = 19) is measured at τ = 0.56, 0.624 and 1 with the default
+// array c = 0.125 at d ≈ 12 dx (L = 19) is measured at τ = 0.56, 0.624, 0.65 and 1 with the default
 // r_d; the spread is what a fixed r_d costs at other relaxation times.
 validation::Result sphere_array_tau() {
     const double c = 0.125, Kzh = 4.292;
     nlohmann::json series = nlohmann::json::array();
     double worst = 0;
-    for (double tau : {0.56, 0.624, 1.0}) {
+    for (double tau : {0.56, 0.624, 0.65, 1.0}) {
         const ArrayRun r = run_array(c, 12.0, tau);
         worst = std::max(worst, std::abs(r.K / Kzh - 1));
         series.push_back({{"tau", tau}, {"K", r.K}, {"rel_error", r.K / Kzh - 1}, {"steps", r.steps}, {"L", r.L}});
     }
     validation::Result res;
     res.name = "sphere-array-tau";
-    res.quantity = "max |K/K_ZH - 1| at c = 0.125, d ~ 12 dx over tau = 0.56, 0.624, 1 (reported, not gated)";
+    res.quantity = "max |K/K_ZH - 1| at c = 0.125, d ~ 12 dx over tau = 0.56, 0.624, 0.65, 1 (reported, not gated)";
     res.value = worst;
     res.reference = 0;
     res.rel_error = worst;
@@ -217,7 +218,7 @@ validation::Result sphere_array_tau() {
 }
 
 BRIDGELB_VALIDATION("sphere-array-tau",
-                    "IBM SC array c = 0.125, d = 12 dx: K at tau = 0.56, 0.624, 1 with the retraction calibrated "
+                    "IBM SC array c = 0.125, d = 12 dx: K at tau = 0.56, 0.624, 0.65, 1 with the retraction calibrated "
                     "at tau = 1 (diagnostic)",
                     sphere_array_tau);
 

@@ -9,7 +9,9 @@
 // Costa et al. (2015, Phys. Rev. E 92:053012) do:
 //   F = −6π μ a*² v_n (1/h − 1/h_c)   for h_min ≤ h < h_c,  with h clamped at h_min below,
 // zero for h ≥ h_c (continuous there). h_min (a fraction of a*, roughness) keeps it finite at
-// contact, where the DEM contact takes over. Lattice units; v_n > 0 when approaching.
+// contact, where the DEM contact takes over. Lattice units; v_n > 0 when approaching. h is the
+// gap between the hydrodynamic surfaces, radius a + δ(τ) (ibm/hydrodynamic_radius.hpp; δ = 0
+// at the calibration τ = 1).
 #include <algorithm>
 #include <numbers>
 

@@ -19,8 +19,8 @@ void add_coupling_keys(Schema& s) {
                   1e6));
     s.add(real_key("coupling.virtual_mass", "1",
                    "resolved mode: virtual-mass coefficient C_V of the explicit grain update "
-                   "(Schwarz, Kempe & Fröhlich 2015; 0: none; -1: per grain C_V = max(1, (6 - "
-                   "rho_p/rho_f)/2), stable for rho_p/rho_f 0.3 ... 10, ibm/motion.hpp); the "
+                   "(Schwarz, Kempe & Fröhlich 2015; 0: none; negative, the default -1: per grain C_V = "
+                   "max(1, (6 - rho_p/rho_f)/2), stable for rho_p/rho_f 0.3 ... 10, ibm/motion.hpp); the "
                    "unresolved mode applies none and refuses a value > 0",
                    -1.0, -1.0, 10.0));
     s.add(bool_key("coupling.internal_momentum",

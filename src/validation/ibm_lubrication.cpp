@@ -20,6 +20,11 @@
 // calibration run, scanned in 0.05 dx steps. Pass: the default LubricationParams::cutoff is
 // that value (±0.05 dx) and all three runs are within 10 % with it. The lattice force jitters
 // as markers cross cells, so each gap's value is the mean over ±0.1 h of travel.
+// The gap is measured between the hydrodynamic surfaces, radius a + δ(τ) (ibm/
+// hydrodynamic_radius.hpp, from the SC-array drag against τ; δ = 0 at τ = 1), in the law, the
+// correction and the reported h. Diagnostics (env, not part of the gate): BRIDGELB_LUBRICATION_
+// RUNS (subset, e.g. "2"), _V (approach speed), _SWEEPS (forcing sweeps), _LAMBDA (TRT magic
+// parameter), _INTERNAL=0 (marker sum only).
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -67,6 +72,9 @@ PairRun run_pair(double a, double nu, double v) {
     ForcingParams fp;  // BRIDGELB_LUBRICATION_SWEEPS (diagnostic): forcing sweeps, default 2
     if (const char* ns = std::getenv("BRIDGELB_LUBRICATION_SWEEPS")) fp.sweeps = std::atoi(ns);
     ResolvedCoupling cp(fp);
+    // BRIDGELB_LUBRICATION_INTERNAL=0 (diagnostic): marker sum only, no enclosed-fluid term
+    const char* ie = std::getenv("BRIDGELB_LUBRICATION_INTERNAL");
+    const bool internal = !(ie && std::string(ie) == "0");
     cp.initialise(fl, std::span<const Body>(bodies));
     std::vector<V3> F(2), T(2);
     const double unit = 6 * std::numbers::pi * nu * a * v;  // μ = ν (ρ = 1)
@@ -74,7 +82,7 @@ PairRun run_pair(double a, double nu, double v) {
         place();
         cp.before_fluid(fl, std::span<const Body>(bodies));
         fl.step();
-        cp.after_fluid(fl, std::span<const Body>(bodies), F, T);
+        cp.after_fluid(fl, std::span<const Body>(bodies), F, T, internal);
         r.h.push_back(h), r.f_res.push_back(-F[0][0] / unit);  // sphere 0 moves +x
         h -= 2 * v;
     }

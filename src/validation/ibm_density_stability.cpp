@@ -142,15 +142,17 @@ validation::Result density_stability() {
     }
     validation::Result res;
     res.name = "density-ratio-stability";
-    res.quantity = "worst step-to-step velocity sawtooth (rms second difference / speed) over "
-                   "rho_p/rho_f = 0.3, 0.58, 10 with the default enclosed-fluid treatment";
+    res.quantity =
+        "worst step-to-step velocity sawtooth (rms second difference / speed) over "
+        "rho_p/rho_f = 0.3, 0.58, 10 with the default enclosed-fluid treatment";
     res.value = worst_saw;
     res.reference = 0;
     res.rel_error = worst_saw;
     res.tolerance = 0.01;
     res.pass = pass;
-    res.source = "issue 5 (stable for rho_p/rho_f 0.3 ... 10); scheme: Breugem 2012, Schwarz, "
-                 "Kempe & Froehlich 2015 (docs/validation/ibm.md, density-ratio-stability)";
+    res.source =
+        "issue 5 (stable for rho_p/rho_f 0.3 ... 10); scheme: Breugem 2012, Schwarz, "
+        "Kempe & Froehlich 2015 (docs/validation/ibm.md, density-ratio-stability)";
     res.extra["runs"] = runs;
     res.extra["lattice"] = {{"d_cells", d}, {"nu", nu}, {"tau", 3 * nu + 0.5}, {"steps", steps}};
     return res;

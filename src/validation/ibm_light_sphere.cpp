@@ -162,7 +162,8 @@ validation::Result light_sphere() {
         const double u0 = u2 + (u2 - u1) * l2 / (l1 - l2);
         res.extra["u_extrapolated_unbounded_over_Clift"] = u0 / u_inf;
     }
-    res.extra["lattice"] = {{"d_cells", d}, {"height", nz}, {"nu", nu}, {"tau", 3 * nu + 0.5}, {"g", g}};
+    res.extra["lattice"] = {
+        {"d_cells", d}, {"height", nz}, {"nu", nu}, {"tau", 3 * nu + 0.5}, {"g", g}};
     res.extra["virtual_mass_CV"] = std::getenv("BRIDGELB_LIGHT_SPHERE_CV")
                                        ? std::atof(std::getenv("BRIDGELB_LIGHT_SPHERE_CV"))
                                        : ibm::auto_virtual_mass(0.5);
@@ -183,8 +184,8 @@ validation::Result light_sphere() {
         csv << "case,W_over_d,t_over_d_per_uinf,travel_over_d,u_over_uinf\n";
         auto dump = [&](const RiseRun& q, const char* tag, double wd, double z0) {
             for (std::size_t i = 0; i < q.t.size(); ++i)
-                csv << tag << "," << wd << "," << q.t[i] * u_inf / d << "," << std::abs(q.z[i] - z0) / d
-                    << "," << q.u[i] / u_inf << "\n";
+                csv << tag << "," << wd << "," << q.t[i] * u_inf / d << ","
+                    << std::abs(q.z[i] - z0) / d << "," << q.u[i] / u_inf << "\n";
         };
         for (std::size_t k = 0; k < runs.size(); ++k) dump(runs[k], "light", widths[k], 3 * d);
         if (run_twin) dump(twin, "heavy", widths.front(), nz - 3 * d);

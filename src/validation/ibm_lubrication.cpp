@@ -28,9 +28,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
-#include <numbers>
 
 #include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/ibm/hydrodynamic_radius.hpp"
@@ -146,7 +146,8 @@ validation::Result lubrication() {
     // then does not pass, the calibration needing run 0.
     bool want[3] = {true, true, true};
     if (const char* sel = std::getenv("BRIDGELB_LUBRICATION_RUNS"))
-        for (int i = 0; i < 3; ++i) want[i] = std::string(sel).find(char('0' + i)) != std::string::npos;
+        for (int i = 0; i < 3; ++i)
+            want[i] = std::string(sel).find(char('0' + i)) != std::string::npos;
     // BRIDGELB_LUBRICATION_V (diagnostic): approach speed of each sphere, default 0.001
     const char* venv = std::getenv("BRIDGELB_LUBRICATION_V");
     const double v_approach = venv ? std::atof(venv) : 0.001;
@@ -197,10 +198,11 @@ validation::Result lubrication() {
                        {"gaps", e.rows}});
         if (csv)
             for (auto& row : e.rows)
-                csv << i << "," << runs[i].a << "," << 3 * runs[i].nu + 0.5 << "," << runs[i].delta << ","
-                    << row["gap_over_d"].get<double>() << "," << row["F_over_6pimuav"].get<double>()
-                    << "," << row["resolved_only"].get<double>() << ","
-                    << row["reference"].get<double>() << "\n";
+                csv << i << "," << runs[i].a << "," << 3 * runs[i].nu + 0.5 << "," << runs[i].delta
+                    << "," << row["gap_over_d"].get<double>() << ","
+                    << row["F_over_6pimuav"].get<double>() << ","
+                    << row["resolved_only"].get<double>() << "," << row["reference"].get<double>()
+                    << "\n";
     }
     auto r = validation::compare(
         "lubrication",

@@ -2,7 +2,7 @@
 """Plots of the IBM validation series: /usr/bin/python3 tools/plots/ibm.py CSV_DIR OUT_DIR.
 Reads ibm-sphere-array-drag.csv, ibm-sphere-array-retraction.csv, ibm-marker-slip.csv,
 ibm-momentum-balance.csv, ibm-settling-sphere*.csv, ibm-sphere-drag-re*.csv,
-ibm-light-sphere.csv, ibm-lubrication.csv, ibm-powerlaw-sphere-drag.csv (those present)
+ibm-light-sphere.csv, ibm-density-ratio-stability.csv, ibm-lubrication.csv, ibm-powerlaw-sphere-drag.csv (those present)
 written by `bridgelb validate` with BRIDGELB_VALIDATION_OUT=CSV_DIR; writes OUT_DIR/ibm-*.png."""
 import glob
 import os
@@ -130,18 +130,32 @@ def main(src, out):
         d = np.genfromtxt(p, delimiter=",", names=True, dtype=None, encoding=None)
         fig, ax = plt.subplots(figsize=(5, 3.5))
         for tag, lab in (("light", "ρ_p/ρ_f = 0.5, rising"), ("heavy", "ρ_p/ρ_f = 1.5, falling (twin)")):
-            m = d["case"] == tag
-            if m.any():
-                ax.plot(d["travel_over_d"][m], d["u_over_uinf"][m], "-", label=lab)
-        fw = d["u_over_uinf"][d["case"] == "reference"][0]
+            for w in sorted(set(d["W_over_d"][d["case"] == tag])):
+                m = (d["case"] == tag) & (d["W_over_d"] == w)
+                ax.plot(d["travel_over_d"][m], d["u_over_uinf"][m], "-" if tag == "light" else "--",
+                        label=f"{lab}, W = {w:.0f} d")
         ax.axhline(1, color="k", ls=":", label="Clift, unbounded")
-        ax.axhline(fw, color="k", ls="--", label="× Di Felice wall factor")
-        ax.axhspan(0.9 * fw, 1.1 * fw, color="k", alpha=0.1, label="±10 %")
+        ax.axhspan(0.9, 1.1, color="k", alpha=0.1, label="±10 %")
         ax.set_xlabel("distance travelled / d")
         ax.set_ylabel("u / u_∞ (Clift)")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ibm-light-sphere.png"), dpi=120)
+
+    p = os.path.join(src, "ibm-density-ratio-stability.csv")
+    if os.path.exists(p):
+        d = read(p)
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        for r in sorted(set(d["density_ratio"])):
+            m = d["density_ratio"] == r
+            ax.plot(d["step"][m], d["u_over_u_Clift"][m], "-",
+                    label=f"ρ_p/ρ_f = {r:g}, C_V = {d['virtual_mass_CV'][m][0]:.2f}")
+        ax.set_xlabel("step")
+        ax.set_ylabel("speed / u_Clift,∞")
+        ax.set_title("default virtual mass, d = 8 dx, τ = 0.56, box 4d × 4d × 8d", fontsize=8)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "ibm-density-ratio-stability.png"), dpi=120)
 
     p = os.path.join(src, "ibm-lubrication.csv")
     if os.path.exists(p):
@@ -153,9 +167,9 @@ def main(src, out):
             l, = ax.loglog(d["gap_over_d"][m], d["F_total"][m], "o-", label=lab + ": resolved + correction")
             ax.loglog(d["gap_over_d"][m], d["F_resolved"][m], "x:", color=l.get_color(), label=lab + ": resolved only")
             ax.loglog(d["gap_over_d"][m], d["F_reference"][m], "-", color="k", lw=0.6)
-        ax.set_xlabel("gap h / d")
+        ax.set_xlabel("gap h / d between the hydrodynamic surfaces a + δ(τ)")
         ax.set_ylabel("F / (6π μ a v)")
-        ax.set_title("black: a/2h + (9/20) ln(a/h) + C", fontsize=8)
+        ax.set_title("black: a/2h + (9/20) ln(a/h) + C (δ = 0 at τ = 1, 0.0225 dx at τ = 0.65)", fontsize=8)
         ax.legend(fontsize=6)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ibm-lubrication.png"), dpi=120)

@@ -1,8 +1,12 @@
 // Benchmark "ibm": cost of the resolved-particle coupling on top of the fluid step.
 // 128³ periodic box, 50 grains of d = 12 dx (random, non-overlapping, moving), TRT, power-law
-// mud (n = 0.7) through the local-viscosity path with --rheology power-law. Prints the
-// fluid-only MLUPS, the coupled MLUPS (forcing + fluid step + hydrodynamic loads + particle
-// update) and their step-time ratio. Figures only; nothing is asserted.
+// mud (n = 0.7) through the local-viscosity path (the default; --rheology newtonian for the
+// constant-ω path). Prints the fluid-only MLUPS, the coupled MLUPS (forcing + fluid step +
+// hydrodynamic loads + particle update) and their step-time ratio, best of 4 rounds run in
+// alternation. The ratio's fluid-only step is the coupled fluid's own step (the kernel that
+// reads the force field, as in the coupled step); a twin fluid without the field (the kernel of
+// `bench lbm`) is timed in the same rounds and reported beside it. Figures only; nothing is
+// asserted.
 #include <omp.h>
 
 #include <chrono>
@@ -26,25 +30,26 @@ template <class Visc>
 int run(const bench::Options& o, const Visc& visc, const char* rheo) {
     const int n = o.n > 0 ? o.n : 128;
     const int steps = o.steps > 0 ? o.steps : 20;
+    const int rounds = 4;
     const int grains = 50;
     const double R = 6.0;
     const std::int64_t cells = std::int64_t(n) * n * n;
-    lbm::Fluid<> fl(n, n, n);
-    fl.set_viscosity(0.1);
-    fl.set_collision(o.collision == "bgk" ? lbm::CollisionKind::bgk : lbm::CollisionKind::trt);
+    const auto kind = o.collision == "bgk" ? lbm::CollisionKind::bgk : lbm::CollisionKind::trt;
     const double k = 2 * std::numbers::pi / n;
-    fl.initialise([&](int, int y, int, double& rho, std::array<double, 3>& u) {
-        rho = 1.0;
-        u = {0.01 * std::sin(k * y), 0.0, 0.0};
-    });
-    fl.enable_force_field();
-    auto time_fluid = [&] {
-        fl.step(visc);  // warm-up
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int s = 0; s < steps; ++s) fl.step(visc);
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
+    auto make = [&](lbm::Fluid<>& f) {
+        f.set_viscosity(0.1);
+        f.set_collision(kind);
+        f.initialise([&](int, int y, int, double& rho, std::array<double, 3>& u) {
+            rho = 1.0;
+            u = {0.01 * std::sin(k * y), 0.0, 0.0};
+        });
     };
-    const double t_fluid = time_fluid();
+    // fl: the coupled fluid; its fluid-only steps run the same kernel as its coupled steps
+    // (the one that reads the per-cell force field). plain: a twin without the field, the
+    // kernel of a fluid-only run (`bench lbm`).
+    lbm::Fluid<> fl(n, n, n), plain(n, n, n);
+    make(fl), make(plain);
+    fl.enable_force_field();
 
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> U01(0, 1);
@@ -69,29 +74,48 @@ int run(const bench::Options& o, const Visc& visc, const char* rheo) {
     ibm::ResolvedCoupling cp;
     cp.initialise(fl, std::span<const ibm::Body>(bodies));
     std::vector<ibm::V3> F(sp.size()), T(sp.size());
+    using clock = std::chrono::steady_clock;
+    auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
     double t_force = 0, t_loads = 0;
     auto coupled_step = [&] {
-        const auto a = std::chrono::steady_clock::now();
+        const auto a = clock::now();
         cp.before_fluid(fl, std::span<const ibm::Body>(bodies));
-        const auto b = std::chrono::steady_clock::now();
+        const auto b = clock::now();
         fl.step(visc);
-        const auto c = std::chrono::steady_clock::now();
+        const auto c = clock::now();
         cp.after_fluid(fl, std::span<const ibm::Body>(bodies), F, T);
         for (std::size_t i = 0; i < sp.size(); ++i) ibm::advance(sp[i], F[i], T[i]);
         sync();
-        const auto d = std::chrono::steady_clock::now();
-        t_force += std::chrono::duration<double>(b - a).count();
-        t_loads += std::chrono::duration<double>(d - c).count();
+        const auto d = clock::now();
+        t_force += sec(a, b), t_loads += sec(c, d);
     };
-    coupled_step();
-    t_force = t_loads = 0;
-    cp.forcing().reset_timings();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int s = 0; s < steps; ++s) coupled_step();
-    const double t_coupled = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
-    const double fluid_mlups = double(cells) / t_fluid / 1e6, coupled_mlups = double(cells) / t_coupled / 1e6;
-    const double ratio = t_coupled / t_fluid;
+    for (int s = 0; s < 2; ++s) plain.step(visc), coupled_step();  // warm-up
+
+    // Rounds in alternation (plain fluid, the coupled fluid's own fluid-only steps, coupled
+    // steps), the best of each kept, so a burst of load from other processes on a shared
+    // machine hits all three alike. The fluid-only steps of fl keep the last IB force in the
+    // field (same kernel, same work; the grains wait).
+    struct Best {
+        double coupled = 1e300, fluid = 1e300, plain = 1e300, force = 0, loads = 0;
+        ibm::ForcingTimings ft;
+    } best;
+    std::vector<double> ratio_rounds;
+    for (int r = 0; r < rounds; ++r) {
+        const double tp = bench::time_steps(steps, [&] { plain.step(visc); }) / steps;
+        const double tf = bench::time_steps(steps, [&] { fl.step(visc); }) / steps;
+        t_force = t_loads = 0;
+        cp.forcing().reset_timings();
+        const double tc = bench::time_steps(steps, coupled_step) / steps;
+        ratio_rounds.push_back(tc / tf);
+        best.plain = std::min(best.plain, tp), best.fluid = std::min(best.fluid, tf);
+        if (tc < best.coupled)
+            best.coupled = tc, best.force = t_force / steps, best.loads = t_loads / steps,
+            best.ft = cp.forcing().timings();
+    }
+    auto mlups = [&](double s) { return double(cells) / s / 1e6; };
+    const double ratio = best.coupled / best.fluid;
     const int threads = omp_get_max_threads();
+    const auto& ft = best.ft;
     if (o.json) {
         nlohmann::json j{{"benchmark", "ibm"},
                          {"n", n},
@@ -103,24 +127,31 @@ int run(const bench::Options& o, const Visc& visc, const char* rheo) {
                          {"rheology", rheo},
                          {"threads", threads},
                          {"steps", steps},
-                         {"fluid_mlups", fluid_mlups},
-                         {"coupled_mlups", coupled_mlups},
+                         {"rounds", rounds},
+                         {"fluid_mlups", mlups(best.fluid)},
+                         {"fluid_no_field_mlups", mlups(best.plain)},
+                         {"coupled_mlups", mlups(best.coupled)},
                          {"coupled_over_fluid_step", ratio},
-                         {"forcing_s_per_step", t_force / steps},
-                         {"loads_and_motion_s_per_step", t_loads / steps},
+                         {"coupled_over_fluid_step_rounds", ratio_rounds},
+                         {"coupled_over_no_field_step", best.coupled / best.plain},
+                         {"fluid_step_s", best.fluid},
+                         {"coupled_step_s", best.coupled},
+                         {"forcing_s_per_step", best.force},
+                         {"loads_and_motion_s_per_step", best.loads},
                          {"forcing_breakdown_s_per_step",
-                          {{"stencil", cp.forcing().timings().stencil / steps},
-                           {"predict", cp.forcing().timings().predict / steps},
-                           {"markers", cp.forcing().timings().markers / steps},
-                           {"sweeps", cp.forcing().timings().sweeps / steps}}},
+                          {{"stencil", ft.stencil / steps},
+                           {"predict", ft.predict / steps},
+                           {"markers", ft.markers / steps},
+                           {"sweeps", ft.sweeps / steps}}},
                          {"target_ratio", 1.6}};
         std::printf("%s\n", j.dump(2).c_str());
     } else {
-        std::printf("ibm %d^3, %d grains d=%.0f, %s %s, %d threads, %d steps: fluid %.1f MLUPS, coupled %.1f MLUPS, "
-                    "coupled/fluid step %.3f (target <= 1.6); forcing %.4f s/step, loads+motion %.4f s/step, "
-                    "%zu markers, %zu stencil cells\n",
-                    n, grains, 2 * R, o.collision.c_str(), rheo, threads, steps, fluid_mlups, coupled_mlups, ratio,
-                    t_force / steps, t_loads / steps, cp.forcing().markers(), cp.forcing().stencil_cells());
+        std::printf("ibm %d^3, %d grains d=%.0f, %s %s, %d threads, %d steps x %d rounds (best): fluid %.1f MLUPS "
+                    "(%.1f without the force field), coupled %.1f MLUPS, coupled/fluid step %.3f (target <= 1.6); "
+                    "forcing %.4f s/step, loads+motion %.4f s/step, %zu markers, %zu stencil cells\n",
+                    n, grains, 2 * R, o.collision.c_str(), rheo, threads, steps, rounds, mlups(best.fluid),
+                    mlups(best.plain), mlups(best.coupled), ratio, best.force, best.loads, cp.forcing().markers(),
+                    cp.forcing().stencil_cells());
     }
     return 0;
 }
@@ -129,9 +160,11 @@ int bench_ibm(const bench::Options& o) {
     if (o.threads > 0) omp_set_num_threads(o.threads);
     if (o.collision != "trt" && o.collision != "bgk")
         throw InputError("bench ibm: --collision must be bgk or trt (got '" + o.collision + "')");
-    if (o.rheology == "newtonian") return run(o, lbm::Newtonian{}, "newtonian");
-    if (o.rheology != "power-law")
-        throw InputError("bench ibm: --rheology must be newtonian or power-law (got '" + o.rheology + "')");
+    // Default: power-law mud, the case of the target (the registry's default is empty).
+    const std::string rh = o.rheology.empty() ? "power-law" : o.rheology;
+    if (rh == "newtonian") return run(o, lbm::Newtonian{}, "newtonian");
+    if (rh != "power-law")
+        throw InputError("bench ibm: --rheology must be power-law (default) or newtonian (got '" + rh + "')");
     // Power-law mud, lattice units: n = 0.7, ν = 0.1 at γ̇ = 1e-3; clamp keeps τ in [0.515, 3.5].
     rheology::LatticeViscosity<rheology::PowerLaw> pl;
     pl.law.n = 0.7, pl.law.K = 0.1 * std::pow(1e-3, 0.3);

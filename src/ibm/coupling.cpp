@@ -20,20 +20,41 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
     const auto body = fl.body_force();
     const std::span<const double> field = fl.force_field();
     linear = {0, 0, 0}, angular = {0, 0, 0};
+    const bool any_solid = fl.fluid_cells() != g.interior_cells();
     auto wrap = [&](int c, int a) { return periodic[a] ? ((c % n[a]) + n[a]) % n[a] : std::clamp(c, 0, n[a] - 1); };
-    const int x0 = wrap(lo[0], 0);
+    // Only cells with φ > 0, i.e. |x − x_c| < R + ½, contribute: per row the x range that can
+    // hold them (a superset; φ is still tested per cell, in the same ascending order as a walk
+    // of the whole box, so the sums are unchanged).
+    const double reach2 = (b.radius + 0.5) * (b.radius + 0.5);
+    auto row_range = [&](int y, int z, int& xa, int& xb) {
+        const double dy = y - b.x[1], dz = z - b.x[2], h2 = reach2 - dy * dy - dz * dz;
+        if (!(h2 > 0)) return false;
+        const double h = std::sqrt(h2);
+        xa = std::max(lo[0], int(std::floor(b.x[0] - h)) - 1), xb = std::min(hi[0], int(std::ceil(b.x[0] + h)) + 1);
+        return xa <= xb;
+    };
+    // The loads are latency-bound (18 arrays, rows of ≈ 12 cells): the lines of the row after
+    // next are requested while this row is summed.
+    auto prefetch_row = [&](int y, int z) {
+        int xa, xb;
+        if (z > hi[2] || !row_range(y, z, xa, xb)) return;
+        const int yw = wrap(y, 1), zw = wrap(z, 2);
+        for (int x = xa; x <= xb + 7; x += 8) {
+            const std::int64_t in = g.index(wrap(std::min(x, xb), 0), yw, zw);
+            for (int q = 1; q < Q; ++q) __builtin_prefetch(pop + fl.slot(q, in));
+        }
+    };
+    auto next_row = [&](int& y, int& z) {
+        if (++y > hi[1]) y = lo[1], ++z;
+    };
+    int py = lo[1], pz = lo[2];
+    for (int k = 0; k < 2; ++k) prefetch_row(py, pz), next_row(py, pz);
     for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y) {
-            // The loads are latency-bound (18 arrays): start the next row's lines now.
-            const int yn = y < hi[1] ? y + 1 : lo[1], zn = y < hi[1] ? z : z + 1;
-            if (zn <= hi[2]) {
-                const std::int64_t in = g.index(x0, wrap(yn, 1), wrap(zn, 2));
-                for (int q = 1; q < Q; ++q) {
-                    __builtin_prefetch(pop + fl.slot(q, in));
-                    __builtin_prefetch(pop + fl.slot(q, in) + 8);
-                }
-            }
-            for (int x = lo[0]; x <= hi[0]; ++x) {
+            prefetch_row(py, pz), next_row(py, pz);
+            int xa, xb;
+            if (!row_range(y, z, xa, xb)) continue;
+            for (int x = xa; x <= xb; ++x) {
                 const V3 r{x - b.x[0], y - b.x[1], z - b.x[2]};
                 const double phi = cell_solid_fraction(norm(r), b.radius);
                 if (phi <= 0) continue;
@@ -43,7 +64,7 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
                     if (periodic[a]) c[a] = ((c[a] % n[a]) + n[a]) % n[a];
                     else if (c[a] < 0 || c[a] >= n[a]) inside = false;
                 }
-                if (!inside || !fl.is_fluid(c[0], c[1], c[2])) continue;
+                if (!inside || (any_solid && !fl.is_fluid(c[0], c[1], c[2]))) continue;
                 const std::int64_t idx = g.index(c[0], c[1], c[2]), lin = g.linear(c[0], c[1], c[2]);
                 double j[3] = {0, 0, 0};
                 for (int q = 1; q < Q; ++q) {

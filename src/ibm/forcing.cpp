@@ -35,7 +35,11 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
     grow(cell_, ms), grow(crho_, ms), grow(cu_, ms), grow(cf_, ms), grow(fs_, ms), grow(plain_, ms),
         grow(cidx_, ms);
     bz_.resize(2 * nb);
-    tcount_.assign(std::size_t(threads) * std::size_t(threads), 0),
+    if (tbuf_.size() < std::size_t(threads)) tbuf_.resize(std::size_t(threads));
+    // One row of counters per thread, rows ≥ 64 bytes apart: every first mark increments one,
+    // and rows sharing a cache line would bounce it between the cores.
+    tstride_ = (std::size_t(threads) + 7) / 8 * 8 + 8;
+    tcount_.assign(std::size_t(threads) * tstride_, 0),
         slip_part_.assign(2 * std::size_t(threads), 0.0);
     if (std::int64_t(slot_of_.size()) != cells) slot_of_.assign(std::size_t(cells), -1);
     if (std::int64_t(mark_.size()) != cells) mark_.assign(std::size_t(cells), 0), epoch_ = 0;
@@ -149,10 +153,10 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
 #pragma omp parallel num_threads(nt)
     {
         const int T = omp_get_num_threads(), t = omp_get_thread_num();
-        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[t·T + k]: cells
+        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[t·stride + k]: cells
         // of block k that this thread marked first.
         const std::int64_t chunk = (cells + T - 1) / T;
-        std::int64_t* first_marks = tcount_.data() + std::size_t(t) * std::size_t(T);
+        std::int64_t* first_marks = tcount_.data() + std::size_t(t) * tstride_;
         // 0. Clear the field where the last call wrote (nothing below reads or writes it
         //    before the final phase, which is several barriers away).
 #pragma omp for schedule(static) nowait
@@ -225,7 +229,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         for (int k = 0; k < T; ++k) {
             std::int64_t c = 0;
             for (int j = 0; j < T; ++j)
-                c += tcount_[std::size_t(j) * std::size_t(T) + std::size_t(k)];
+                c += tcount_[std::size_t(j) * tstride_ + std::size_t(k)];
             if (k == t) slo = total, shi = total + c;
             total += c;
         }
@@ -276,43 +280,55 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                 }
             }
             //    The rest through the boundary rules: periodic wrap, halfway bounce-back at walls
-            //    and solid cells, zero-gradient at open faces.
+            //    and solid cells, zero-gradient at open faces. First the place of each of the 19
+            //    populations (flag look-ups only), then the loads, prefetched a few cells ahead
+            //    (these cells are scattered over the box faces and solid surfaces).
+            std::vector<std::int64_t>& src = tbuf_[std::size_t(t)].src;
+            std::vector<std::int64_t>& nps = tbuf_[std::size_t(t)].slot;
+            src.clear(), nps.clear();  // capacity kept: no allocation once grown
             for (std::int64_t s = slo; s < shi; ++s) {
-                const std::int64_t idx = cidx_[std::size_t(s)];
-                double rho = crho_[std::size_t(s)];
-                double j[3] = {cu_[std::size_t(s)][0], cu_[std::size_t(s)][1],
-                               cu_[std::size_t(s)][2]};
-                if (!plain_[std::size_t(s)]) {
-                    const std::int64_t lin = cell_[std::size_t(s)];
-                    const int x = int(lin % n[0]), y = int((lin / n[0]) % n[1]),
-                              z = int(lin / (std::int64_t(n[0]) * n[1]));
-                    for (int q = 0; q < Q; ++q) {
-                        int c[3] = {x - cx[q], y - cy[q], z - cz[q]};
-                        bool wall = false, open = false;
-                        for (int a = 0; a < 3; ++a) {
-                            if (c[a] >= 0 && c[a] < n[a]) continue;
-                            const FaceType ft = c[a] < 0 ? lo[a] : hi[a];
-                            if (ft == FaceType::periodic)
-                                c[a] = (c[a] + n[a]) % n[a];
-                            else if (ft == FaceType::wall)
-                                wall = true;
-                            else
-                                open = true;
-                        }
-                        double f;
-                        if (wall || (!open && !fl.is_fluid(c[0], c[1], c[2])))
-                            f = double(
-                                pop[fl.slot(opp[q], idx)]);  // halfway bounce-back (resting wall)
-                        else if (open)
-                            f = double(pop[fl.slot(q, idx)]);  // open face: zero-gradient estimate
+                if (plain_[std::size_t(s)]) continue;
+                nps.push_back(s);
+                const std::int64_t idx = cidx_[std::size_t(s)], lin = cell_[std::size_t(s)];
+                const int x = int(lin % n[0]), y = int((lin / n[0]) % n[1]),
+                          z = int(lin / (std::int64_t(n[0]) * n[1]));
+                for (int q = 0; q < Q; ++q) {
+                    int c[3] = {x - cx[q], y - cy[q], z - cz[q]};
+                    bool wall = false, open = false;
+                    for (int a = 0; a < 3; ++a) {
+                        if (c[a] >= 0 && c[a] < n[a]) continue;
+                        const FaceType ft = c[a] < 0 ? lo[a] : hi[a];
+                        if (ft == FaceType::periodic)
+                            c[a] = (c[a] + n[a]) % n[a];
+                        else if (ft == FaceType::wall)
+                            wall = true;
                         else
-                            f = double(pop[fl.slot(q, g.index(c[0], c[1], c[2]))]);
-                        rho += f;
-                        j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+                            open = true;
                     }
+                    if (wall || (!open && any_solid && !fl.is_fluid(c[0], c[1], c[2])))
+                        src.push_back(fl.slot(opp[q], idx));  // halfway bounce-back (resting wall)
+                    else if (open)
+                        src.push_back(fl.slot(q, idx));  // open face: zero-gradient estimate
+                    else
+                        src.push_back(fl.slot(q, g.index(c[0], c[1], c[2])));
                 }
-                crho_[std::size_t(s)] = rho;
-                for (int a = 0; a < 3; ++a) cu_[std::size_t(s)][a] = (j[a] + 0.5 * body[a]) / rho;
+            }
+            constexpr std::size_t kAhead = 4;
+            for (std::size_t k = 0; k < nps.size(); ++k) {
+                if (k + kAhead < nps.size())
+                    for (int q = 0; q < Q; ++q) __builtin_prefetch(pop + src[(k + kAhead) * Q + std::size_t(q)]);
+                const std::size_t s = std::size_t(nps[k]);
+                double rho = crho_[s], j[3] = {cu_[s][0], cu_[s][1], cu_[s][2]};
+                for (int q = 0; q < Q; ++q) {
+                    const double f = double(pop[src[k * Q + std::size_t(q)]]);
+                    rho += f;
+                    j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+                }
+                crho_[s] = rho, cu_[s] = V3{j[0], j[1], j[2]};
+            }
+            for (std::int64_t s = slo; s < shi; ++s) {
+                const double rho = crho_[std::size_t(s)];
+                for (int a = 0; a < 3; ++a) cu_[std::size_t(s)][a] = (cu_[std::size_t(s)][a] + 0.5 * body[a]) / rho;
             }
         }
 #pragma omp barrier

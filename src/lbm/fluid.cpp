@@ -46,6 +46,7 @@ Fluid<Real>::Fluid(int nx, int ny, int nz) : g_(nx, ny, nz) {
         throw InputError("lattice size must be at least 1 cell on each axis (got " +
                          std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) + ")");
     flag_.assign(std::size_t(g_.interior_cells()), kFluid);
+    fluid_count_ = g_.interior_cells();
     allocate();
     initialise(1.0, {0.0, 0.0, 0.0});
 }
@@ -103,13 +104,20 @@ void Fluid<Real>::set_flags(std::span<const std::uint8_t> flags) {
     if (std::int64_t(flags.size()) != g_.interior_cells())
         throw InputError("set_flags: expected " + std::to_string(g_.interior_cells()) + " flags, got " +
                          std::to_string(flags.size()));
-    for (std::size_t i = 0; i < flags.size(); ++i) flag_[i] = flags[i] == kFluid ? kFluid : kSolid;
+    std::int64_t count = 0;
+    for (std::size_t i = 0; i < flags.size(); ++i) {
+        flag_[i] = flags[i] == kFluid ? kFluid : kSolid;
+        count += flag_[i] == kFluid;
+    }
+    fluid_count_ = count;
     dirty_ = true;
 }
 
 template <class Real>
 void Fluid<Real>::set_solid(int x, int y, int z, bool solid) {
-    flag_[g_.linear(x, y, z)] = solid ? kSolid : kFluid;
+    std::uint8_t& f = flag_[g_.linear(x, y, z)];
+    fluid_count_ += (f == kFluid ? -1 : 0) + (solid ? 0 : 1);
+    f = solid ? kSolid : kFluid;
     dirty_ = true;
 }
 
@@ -117,13 +125,6 @@ template <class Real>
 void Fluid<Real>::set_wall_links(std::span<const WallLink> links) {
     wall_links_.assign(links.begin(), links.end());
     dirty_ = true;
-}
-
-template <class Real>
-std::int64_t Fluid<Real>::fluid_cells() const {
-    std::int64_t n = 0;
-    for (auto f : flag_) n += f == kFluid;
-    return n;
 }
 
 namespace {

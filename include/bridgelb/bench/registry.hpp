@@ -14,7 +14,7 @@ struct Options {
     int steps = 0;                ///< timed steps (0: default)
     int threads = 0;              ///< OpenMP threads (0: all)
     std::string collision = "trt";
-    std::string rheology = "newtonian";
+    std::string rheology;         ///< empty: the benchmark's default
     bool json = false;
 };
 

@@ -123,6 +123,7 @@ private:
     std::vector<int> m_slot_;
     std::vector<double> m_w_;
     std::vector<std::int64_t> tcount_;  // per thread, per block of the map: cells it marked first
+    std::size_t tstride_ = 0;           // tcount_ row length (padded: no shared cache line)
     std::vector<int> bz_;               // per body: unwrapped z range of its stencils (lo, hi)
     std::vector<V3> dfm_;
     // stencil cells (slots)
@@ -136,6 +137,13 @@ private:
     std::uint8_t epoch_ = 0;
     std::vector<std::uint8_t> plain_;    // stencil cell with fluid all round
     std::vector<std::int64_t> cidx_;     // padded Grid index of each stencil cell
+    // Per thread (one cache line each, as push_back writes the vector itself): its stencil
+    // cells without fluid all round, and the raw_populations() place of each one's 19
+    // pre-collision populations (Q per cell).
+    struct alignas(64) ThreadBuf {
+        std::vector<std::int64_t> slot, src;
+    };
+    std::vector<ThreadBuf> tbuf_;
     std::vector<std::int64_t> written_;  // cells written into the field last time, [0, nw_)
     std::vector<double> slip_part_;      // per-thread slip partial sums
     std::vector<V3> body_force_, body_torque_;

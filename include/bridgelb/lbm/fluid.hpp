@@ -100,7 +100,9 @@ public:
     /// Interpolated bounce-back distances; replaces earlier ones. Links not listed use halfway
     /// bounce-back.
     void set_wall_links(std::span<const WallLink> links);
-    std::int64_t fluid_cells() const;
+    /// Number of fluid cells (kept up to date by set_flags/set_solid: O(1), the IBM forcing
+    /// asks every step).
+    std::int64_t fluid_cells() const { return fluid_count_; }
     /// Interpolated bounce-back does not conserve mass exactly (Bouzidi et al. 2001); with this
     /// on (default) each cell's defect is returned through its rest population, so a closed or
     /// periodic domain keeps its mass to round-off. Momentum is untouched.
@@ -211,6 +213,7 @@ private:
     Real* pop_ = nullptr;               // the one lattice, updated in place (slot())
     std::array<std::int64_t, d3q19::Q> shift_{};  // Grid::offset(c_q)
     std::vector<std::uint8_t> flag_;   // interior, linear
+    std::int64_t fluid_count_ = 0;     // cells of flag_ that are kFluid
     std::vector<double> field_;        // 3 per interior cell, or empty
     // Local policies: ω per cell in the padded layout, updated in place (each cell reads its
     // ω of the step before and writes its new one), and the γ̇ of the last local step; null

@@ -16,7 +16,7 @@
 namespace bridgelb::lbm {
 using namespace d3q19;
 
-namespace {
+namespace detail {
 // Lattice arrays start on a 64-byte line. Large ones are 2 MiB aligned and advised as
 // transparent huge pages (THP is commonly in `madvise` mode, so without the advice they get
 // 4 KiB pages): the kernel runs up to 19 concurrent streams (local policies: 21), and with
@@ -33,7 +33,8 @@ void* allocate_lattice_array(std::size_t bytes) {
 #endif
     return p;
 }
-}  // namespace
+}  // namespace detail
+using detail::allocate_lattice_array;
 
 template <class Real>
 void Fluid<Real>::Deleter::operator()(void* p) const {

@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <span>
@@ -58,6 +59,28 @@ struct MaxSpeed {
     double value = 0;
     std::array<int, 3> cell{-1, -1, -1};
 };
+
+namespace detail {
+/// Lattice-sized arrays: 64-byte aligned; ≥ 4 MiB ones 2 MiB aligned and advised as
+/// transparent huge pages (fluid.cpp).
+void* allocate_lattice_array(std::size_t bytes);
+/// For std::vector members that are lattice-sized (the per-cell force field, which the IBM
+/// writes and reads at scattered cells: with 4 KiB pages nearly every such access misses the
+/// TLB).
+template <class T>
+struct LatticeAllocator {
+    using value_type = T;
+    LatticeAllocator() = default;
+    template <class U>
+    LatticeAllocator(const LatticeAllocator<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_lattice_array(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    template <class U>
+    bool operator==(const LatticeAllocator<U>&) const {
+        return true;
+    }
+};
+}  // namespace detail
 
 template <class Real = double>
 class Fluid {
@@ -214,7 +237,7 @@ private:
     std::array<std::int64_t, d3q19::Q> shift_{};  // Grid::offset(c_q)
     std::vector<std::uint8_t> flag_;   // interior, linear
     std::int64_t fluid_count_ = 0;     // cells of flag_ that are kFluid
-    std::vector<double> field_;        // 3 per interior cell, or empty
+    std::vector<double, detail::LatticeAllocator<double>> field_;  // 3 per interior cell, or empty
     // Local policies: ω per cell in the padded layout, updated in place (each cell reads its
     // ω of the step before and writes its new one), and the γ̇ of the last local step; null
     // until the first local step.

@@ -103,6 +103,9 @@ int run(const bench::Options& o, const Visc& visc, const char* rheo) {
     for (int r = 0; r < rounds; ++r) {
         const double tp = bench::time_steps(steps, [&] { plain.step(visc); }) / steps;
         const double tf = bench::time_steps(steps, [&] { fl.step(visc); }) / steps;
+        // The enclosed fluid moved during those steps: restart the momentum difference here
+        // rather than charge it to the next coupled step's load (not timed).
+        cp.initialise(fl, std::span<const ibm::Body>(bodies));
         t_force = t_loads = 0;
         cp.forcing().reset_timings();
         const double tc = bench::time_steps(steps, coupled_step) / steps;

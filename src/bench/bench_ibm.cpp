@@ -149,12 +149,13 @@ int run(const bench::Options& o, const Visc& visc, const char* rheo) {
                          {"target_ratio", 1.6}};
         std::printf("%s\n", j.dump(2).c_str());
     } else {
-        std::printf("ibm %d^3, %d grains d=%.0f, %s %s, %d threads, %d steps x %d rounds (best): fluid %.1f MLUPS "
-                    "(%.1f without the force field), coupled %.1f MLUPS, coupled/fluid step %.3f (target <= 1.6); "
-                    "forcing %.4f s/step, loads+motion %.4f s/step, %zu markers, %zu stencil cells\n",
-                    n, grains, 2 * R, o.collision.c_str(), rheo, threads, steps, rounds, mlups(best.fluid),
-                    mlups(best.plain), mlups(best.coupled), ratio, best.force, best.loads, cp.forcing().markers(),
-                    cp.forcing().stencil_cells());
+        std::printf("ibm %d^3, %d grains d=%.0f, %s %s, %d threads, %d steps x %d rounds (best): "
+                    "fluid %.1f MLUPS (%.1f without the force field), coupled %.1f MLUPS, "
+                    "coupled/fluid step %.3f (target <= 1.6); forcing %.4f s/step, loads+motion "
+                    "%.4f s/step, %zu markers, %zu stencil cells\n",
+                    n, grains, 2 * R, o.collision.c_str(), rheo, threads, steps, rounds,
+                    mlups(best.fluid), mlups(best.plain), mlups(best.coupled), ratio, best.force,
+                    best.loads, cp.forcing().markers(), cp.forcing().stencil_cells());
     }
     return 0;
 }
@@ -167,7 +168,8 @@ int bench_ibm(const bench::Options& o) {
     const std::string rh = o.rheology.empty() ? "power-law" : o.rheology;
     if (rh == "newtonian") return run(o, lbm::Newtonian{}, "newtonian");
     if (rh != "power-law")
-        throw InputError("bench ibm: --rheology must be power-law (default) or newtonian (got '" + rh + "')");
+        throw InputError("bench ibm: --rheology must be power-law (default) or newtonian (got '" +
+                         rh + "')");
     // Power-law mud, lattice units: n = 0.7, ν = 0.1 at γ̇ = 1e-3; clamp keeps τ in [0.515, 3.5].
     rheology::LatticeViscosity<rheology::PowerLaw> pl;
     pl.law.n = 0.7, pl.law.K = 0.1 * std::pow(1e-3, 0.3);

@@ -30,7 +30,8 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
         const double dy = y - b.x[1], dz = z - b.x[2], h2 = reach2 - dy * dy - dz * dz;
         if (!(h2 > 0)) return false;
         const double h = std::sqrt(h2);
-        xa = std::max(lo[0], int(std::floor(b.x[0] - h)) - 1), xb = std::min(hi[0], int(std::ceil(b.x[0] + h)) + 1);
+        xa = std::max(lo[0], int(std::floor(b.x[0] - h)) - 1),
+        xb = std::min(hi[0], int(std::ceil(b.x[0] + h)) + 1);
         return xa <= xb;
     };
     // The loads are latency-bound (18 arrays, rows of ≈ 12 cells): the lines of the row after

@@ -153,8 +153,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
 #pragma omp parallel num_threads(nt)
     {
         const int T = omp_get_num_threads(), t = omp_get_thread_num();
-        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[t·stride + k]: cells
-        // of block k that this thread marked first.
+        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[t·stride + k]:
+        // cells of block k that this thread marked first.
         const std::int64_t chunk = (cells + T - 1) / T;
         std::int64_t* first_marks = tcount_.data() + std::size_t(t) * tstride_;
         // 0. Clear the field where the last call wrote (nothing below reads or writes it
@@ -228,8 +228,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         std::int64_t slo = 0, shi = 0, total = 0;
         for (int k = 0; k < T; ++k) {
             std::int64_t c = 0;
-            for (int j = 0; j < T; ++j)
-                c += tcount_[std::size_t(j) * tstride_ + std::size_t(k)];
+            for (int j = 0; j < T; ++j) c += tcount_[std::size_t(j) * tstride_ + std::size_t(k)];
             if (k == t) slo = total, shi = total + c;
             total += c;
         }
@@ -316,7 +315,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             constexpr std::size_t kAhead = 4;
             for (std::size_t k = 0; k < nps.size(); ++k) {
                 if (k + kAhead < nps.size())
-                    for (int q = 0; q < Q; ++q) __builtin_prefetch(pop + src[(k + kAhead) * Q + std::size_t(q)]);
+                    for (int q = 0; q < Q; ++q)
+                        __builtin_prefetch(pop + src[(k + kAhead) * Q + std::size_t(q)]);
                 const std::size_t s = std::size_t(nps[k]);
                 double rho = crho_[s], j[3] = {cu_[s][0], cu_[s][1], cu_[s][2]};
                 for (int q = 0; q < Q; ++q) {
@@ -328,7 +328,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             }
             for (std::int64_t s = slo; s < shi; ++s) {
                 const double rho = crho_[std::size_t(s)];
-                for (int a = 0; a < 3; ++a) cu_[std::size_t(s)][a] = (cu_[std::size_t(s)][a] + 0.5 * body[a]) / rho;
+                for (int a = 0; a < 3; ++a)
+                    cu_[std::size_t(s)][a] = (cu_[std::size_t(s)][a] + 0.5 * body[a]) / rho;
             }
         }
 #pragma omp barrier

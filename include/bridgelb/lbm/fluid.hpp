@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <span>
@@ -58,6 +59,28 @@ struct MaxSpeed {
     double value = 0;
     std::array<int, 3> cell{-1, -1, -1};
 };
+
+namespace detail {
+/// Lattice-sized arrays: 64-byte aligned; ≥ 4 MiB ones 2 MiB aligned and advised as
+/// transparent huge pages (fluid.cpp).
+void* allocate_lattice_array(std::size_t bytes);
+/// For std::vector members that are lattice-sized (the per-cell force field, which the IBM
+/// writes and reads at scattered cells: with 4 KiB pages nearly every such access misses the
+/// TLB).
+template <class T>
+struct LatticeAllocator {
+    using value_type = T;
+    LatticeAllocator() = default;
+    template <class U>
+    LatticeAllocator(const LatticeAllocator<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_lattice_array(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    template <class U>
+    bool operator==(const LatticeAllocator<U>&) const {
+        return true;
+    }
+};
+}  // namespace detail
 
 template <class Real = double>
 class Fluid {
@@ -100,7 +123,9 @@ public:
     /// Interpolated bounce-back distances; replaces earlier ones. Links not listed use halfway
     /// bounce-back.
     void set_wall_links(std::span<const WallLink> links);
-    std::int64_t fluid_cells() const;
+    /// Number of fluid cells (kept up to date by set_flags/set_solid: O(1), the IBM forcing
+    /// asks every step).
+    std::int64_t fluid_cells() const { return fluid_count_; }
     /// Interpolated bounce-back does not conserve mass exactly (Bouzidi et al. 2001); with this
     /// on (default) each cell's defect is returned through its rest population, so a closed or
     /// periodic domain keeps its mass to round-off. Momentum is untouched.
@@ -211,7 +236,8 @@ private:
     Real* pop_ = nullptr;               // the one lattice, updated in place (slot())
     std::array<std::int64_t, d3q19::Q> shift_{};  // Grid::offset(c_q)
     std::vector<std::uint8_t> flag_;   // interior, linear
-    std::vector<double> field_;        // 3 per interior cell, or empty
+    std::int64_t fluid_count_ = 0;     // cells of flag_ that are kFluid
+    std::vector<double, detail::LatticeAllocator<double>> field_;  // 3 per interior cell, or empty
     // Local policies: ω per cell in the padded layout, updated in place (each cell reads its
     // ω of the step before and writes its new one), and the γ̇ of the last local step; null
     // until the first local step.

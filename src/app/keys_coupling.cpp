@@ -27,6 +27,17 @@ void add_coupling_keys(Schema& s) {
                    "resolved mode: add the rate of change of the fluid momentum inside each grain to its load "
                    "(Breugem 2012; needed for grains lighter than the mud)",
                    true));
+    s.add(bool_key("coupling.lubrication",
+                   "resolved mode: add the unresolved squeeze-film force (ibm/lubrication_loads.hpp) to every "
+                   "grain pair and grain-wall gap below coupling.lubrication_cutoff, from each DEM substep's gaps "
+                   "and approach speeds, with the mud's apparent viscosity at the film's shear rate; the "
+                   "unresolved mode ignores it (its drag law holds no gaps)",
+                   true));
+    s.add(real_key("coupling.lubrication_cutoff", "dx",
+                   "resolved mode: gap between hydrodynamic surfaces below which the lubrication force acts, in "
+                   "lattice cells (0.75: calibrated at tau = 1, validation lubrication; the lattice resolves the "
+                   "film above it)",
+                   0.75, 0.05, 5.0));
     s.add(int_key("coupling.forcing_sweeps", "resolved mode: multi-direct forcing sweeps per step", 2, 1, 10));
     s.add(string_key("coupling.loss_face",
                      "domain face whose outflow is the loss rate (auto: y_max, the fracture outlet of the wellbore "

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 
 #include "bridgelb/app/checkpointing.hpp"
 #include "bridgelb/app/coupler.hpp"
@@ -18,6 +19,8 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/output.hpp"
 #include "bridgelb/dem/setup.hpp"
+#include "bridgelb/ibm/hydrodynamic_radius.hpp"
+#include "bridgelb/ibm/lubrication_loads.hpp"
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
@@ -332,6 +335,33 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     for (const auto& inj : st.injectors) inlet_points.push_back(inj.inlet_points());
     const Vec3 g = dem.params().gravity;
     dem.set_time(0);
+    // Lubrication (resolved mode only: the unresolved drag law holds no gaps), once per DEM
+    // substep from that substep's gaps and approach speeds (ibm/lubrication_loads.hpp).
+    std::optional<ibm::LubricationLoads> lub;
+    const double mu_ref = conv.density() * conv.to_si_kinematic_viscosity(conv.lattice_viscosity());
+    // Gaps that carried a force, summed over substeps (this run segment: not checkpointed).
+    long long lub_pair_substeps = 0, lub_wall_substeps = 0;
+    if (mode == "resolved" && c.flag("coupling.lubrication")) {
+        ibm::LubricationSettings ls;
+        ls.cutoff = c.real("coupling.lubrication_cutoff") * conv.dx();
+        ls.offset = ibm::hydrodynamic_offset(conv.tau()) * conv.dx();
+        ls.dt = dt / p.substeps;
+        // Skin of one cell: a grain moving further in a fluid step stops the run (below).
+        lub.emplace(ls, conv.dx());
+    }
+    // The viscosity of a gap: the mud's law at the film's shear rate, within the viscosity range
+    // the lattice applies (its clamp: a Bingham or power-law film at rest would otherwise be
+    // infinitely stiff); a Newtonian fluid's own.
+    double mu_lo = mu_ref, mu_hi = mu_ref;
+    if (auto map = lub ? mud_on_lattice(s, conv) : std::nullopt) {
+        mu_lo = conv.density() * conv.to_si_kinematic_viscosity(map->nu_min);
+        mu_hi = conv.density() * conv.to_si_kinematic_viscosity(map->nu_max);
+    }
+    const ibm::GapViscosity gap_viscosity = [&](const Vec3&, double shear) {
+        if (!s.mud || mu_lo == mu_hi) return mu_ref;
+        return std::clamp(rheology::eta(s.mud->law, shear), mu_lo, mu_hi);
+    };
+    const ibm::PointField lub_wall = [&](const Vec3& x) { return wall_sdf(p, x); };
 
     std::map<std::string, std::string> meta;
     meta["case"] = c.text();
@@ -486,6 +516,13 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         j["study"] = st.loss->summary();
         j["study"]["bridge_tolerance_m"] = c.real("coupling.bridge_tolerance");
         j["study"]["fracture_volume_m3"] = p.frame.volume();
+        j["lubrication"] = {{"enabled", lub.has_value()}};
+        if (lub)
+            j["lubrication"].update({{"cutoff_dx", lub->settings().cutoff / conv.dx()},
+                                     {"hydrodynamic_offset_dx", lub->settings().offset / conv.dx()},
+                                     {"viscosity_range_pa_s", {mu_lo, mu_hi}},
+                                     {"pair_gap_substeps", lub_pair_substeps},
+                                     {"wall_gap_substeps", lub_wall_substeps}});
         coupler->summarise(j);
         io::write_file_atomically(opt.out_dir + "/" + name + "_summary.json", j.dump(2) + "\n");
     };
@@ -557,7 +594,23 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             }
             P.fext[i] = f, P.text[i] = t;
         }
-        dem.advance(p.substeps, dt / p.substeps);
+        if (lub) {
+            // One substep at a time: the fluid load held fixed, the lubrication load anew from
+            // each substep's state. With no gap below the cut-off this is bitwise the single
+            // advance(substeps, dt) call (the DEM re-forms its totals from the same load).
+            const std::vector<Vec3> fluid_load(P.fext);
+            lub->invalidate();  // candidates built at each fluid step: a restart repeats them
+            for (int k = 0; k < p.substeps; ++k) {
+                std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
+                lub->add({P.x, P.v, P.r, P.m}, lub_wall, gap_viscosity, P.fext);
+                lub_pair_substeps += (long long)lub->active_pairs();
+                lub_wall_substeps += (long long)lub->active_walls();
+                dem.advance(1, dt / p.substeps);
+            }
+            std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
+        } else {
+            dem.advance(p.substeps, dt / p.substeps);
+        }
         st.time = st.step * dt;
         for (std::size_t i = 0; i < n; ++i) {
             // A grain crossing more than half a cell per fluid step outruns the immersed boundary.

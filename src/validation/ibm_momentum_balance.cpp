@@ -5,18 +5,26 @@
 // must stay constant: P_fluid = Σ_cells Σ_i c_i f_i (post-collision, i.e. the fluid's Σ ρu plus
 // half the last step's force), I_p the lattice fluid's momentum inside grain p (the IB fluid
 // fills the grains, Breugem 2012, J. Comput. Phys. 231:4469, Eq. 11), U_p the grain velocities.
-// Grain momentum includes the virtual-mass term of motion.hpp (Schwarz et al. 2015). This checks that the spread force equals the marker force, that the particle equations use
-// exactly the momentum the fluid lost, and that the contacts are pairwise equal and opposite.
+// Grain momentum includes the virtual-mass term of motion.hpp (Schwarz et al. 2015). This checks
+// that the spread force equals the marker force, that the particle equations use exactly the
+// momentum the fluid lost, and that the contacts are pairwise equal and opposite.
 //
 // Contacts: dem::System has no periodic images, so this case uses a minimal linear soft-sphere
 // spring with the minimum-image convention (F = k δ n, k chosen so a binary contact lasts
 // π √(m*/k) ≈ 20 fluid steps, as Costa et al. 2015 recommend ≥ 10), local to this file.
+// The first 10 grains (5 of the pairs) also get the lubrication loads the coupled driver
+// applies (ibm/lubrication_loads.hpp, h_c = 0.75 dx, bounded impulse over the step), internal
+// forces that must conserve P as well; its pair search has no periodic images, which only
+// misses pairs across the box faces. At this Stokes number (St = (ρ_p/ρ_f) Re/9 ≈ 0.7, far
+// below the ~10 where spheres rebound) the film stops those pairs before they touch, so the
+// other 5 pairs, without it, keep the contacts in the test.
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <random>
 
 #include "bridgelb/ibm/coupling.hpp"
+#include "bridgelb/ibm/lubrication_loads.hpp"
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
@@ -94,7 +102,14 @@ validation::Result momentum_balance() {
     for (const auto& c : s) pmag += c.mass() * norm(c.v);
     std::vector<V3> Fh(N), Th(N);
     double worst = 0;
-    long long contacts = 0;
+    long long contacts = 0, lubricated = 0;
+    LubricationSettings ls;
+    ls.cutoff = LubricationParams{}.cutoff, ls.dt = 1.0;
+    LubricationLoads lub(ls, 1.0);
+    const GapViscosity mu = [&](const Vec3&, double) { return fl.viscosity(); };  // ρ = 1
+    const int NL = N / 2;
+    std::vector<Vec3> lx(NL), lv(NL), lf(NL);
+    std::vector<double> lr(NL), lm(NL);
     std::ofstream csv;
     if (auto dir = validation::output_dir(); !dir.empty()) {
         csv.open(dir + "/ibm-momentum-balance.csv");
@@ -115,6 +130,14 @@ validation::Result momentum_balance() {
                 const V3 f = (k * ov / dist) * d;
                 Fc[i] += f, Fc[j] -= f;
             }
+        for (int i = 0; i < NL; ++i) {
+            lx[i] = Vec3(s[i].x[0], s[i].x[1], s[i].x[2]),
+            lv[i] = Vec3(s[i].v[0], s[i].v[1], s[i].v[2]);
+            lr[i] = s[i].radius, lm[i] = s[i].mass(), lf[i].setZero();
+        }
+        lub.add({lx, lv, lr, lm}, {}, mu, lf);
+        lubricated += (long long)lub.active_pairs();
+        for (int i = 0; i < NL; ++i) Fc[i] += V3{lf[i].x(), lf[i].y(), lf[i].z()};
         for (int i = 0; i < N; ++i) ibm::advance(s[i], Fh[i] + Fc[i], Th[i]);
         sync();
         V3 fl_part;
@@ -136,6 +159,7 @@ validation::Result momentum_balance() {
     r.extra["density_ratio"] = rho_p;
     r.extra["steps"] = steps;
     r.extra["contact_steps"] = contacts;  // Σ over steps of touching pairs: proves collisions happened
+    r.extra["lubricated_pair_steps"] = lubricated;  // Σ over steps of pairs with a lubrication load
     r.extra["P0"] = {P0[0], P0[1], P0[2]};
     r.extra["sum_grain_momentum_magnitudes"] = pmag;
     r.extra["fluid_momentum_end"] = {fl_end[0], fl_end[1], fl_end[2]};

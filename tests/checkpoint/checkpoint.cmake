@@ -27,6 +27,16 @@ bridgelb_restart_bitwise_test(dem dem_box.toml dem_box dem.end_time 4e-3 2e-3 10
 # Resolved coupling (fluid + IB memory + grain + loop state): 4 steps.
 bridgelb_restart_bitwise_test(resolved coupled_settling.toml coupled_settling simulation.steps 4 2 2
                               0000000002 0000000004 coupled_settling_loss.csv)
+# Resolved coupling with the lubrication loads acting (the quickstart's pill: ~3 pair gaps below
+# h_c at each DEM substep of its first 200 steps), to check that the per-step candidate lists restart
+# exactly: 200 steps against 100 + 100, two threads only (≈ 12 s).
+add_test(NAME checkpoint.restart_bitwise_lubrication_2t
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DCASE=${CMAKE_SOURCE_DIR}/cases/quickstart.toml
+                 -DNAME=quickstart -DWORKDIR=${CKPT_WORK}/bitwise_lubrication_2t
+                 -DLENGTH_KEY=simulation.end_time -DFULL=0.00833333 -DHALF=0.004166665 -DEVERY=100
+                 -DMID_STEP=0000000100 -DFINAL_STEP=0000000200 -DTHREADS=2 -DCSV=quickstart_loss.csv
+                 -P ${CKPT_DIR}/restart_bitwise.cmake)
+set_tests_properties(checkpoint.restart_bitwise_lubrication_2t PROPERTIES LABELS checkpoint TIMEOUT 300)
 # Unresolved coupling (porous fluid, local viscosity, contact-force memory, grains with contact
 # history, injector RNG, loop state): 20 steps.
 bridgelb_restart_bitwise_test(unresolved unresolved_box.toml unresolved_box simulation.steps 20 10 10

@@ -21,7 +21,8 @@
 //     external load of grain p = F_h + (ρ_p − ρ_f) V_p g (SI via the converter), held fixed;
 //     repeat plan.substeps times:                      // soft contacts last ≥ 10 fluid steps
 //         add lubrication_force() (ibm/lubrication.hpp) for pairs/walls with gap < h_c, from
-//         the substep's gap and approach speed;
+//         the substep's gap and approach speed (ibm/lubrication_loads.hpp; the coupled
+//         driver does this, coupling.lubrication);
 //         dem.advance(1, plan.dem_dt);
 //     bodies ← dem positions, velocities, spins.
 // A fixed-load substep loop is what Costa et al. (2015) do; the virtual-mass term of

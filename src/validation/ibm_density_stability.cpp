@@ -25,6 +25,7 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "ibm_free_sphere.hpp"
 
 namespace {
 using namespace bridgelb;
@@ -68,18 +69,10 @@ StabRun run_one(double density, double d, double nu, long long n_steps, double u
     s.x = {xc, xc, (up > 0 ? 2 * d : nz - 2 * d) - 0.5};
     const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
     const ibm::V3 Fg{0, 0, -(density - 1.0) * V * g};
-    ibm::ResolvedCoupling cp;
-    ibm::Body b{s.x, s.v, s.w, s.radius};
-    cp.initialise(fl, std::span<const ibm::Body>(&b, 1));
-    ibm::V3 F, T;
+    validation::FreeSphere sphere(fl, s, Fg);
     std::vector<double> u;
     for (long long n = 0; n < n_steps; ++n) {
-        b = {s.x, s.v, s.w, s.radius};
-        cp.before_fluid(fl, std::span<const ibm::Body>(&b, 1));
-        fl.step();
-        cp.after_fluid(fl, std::span<const ibm::Body>(&b, 1), std::span<ibm::V3>(&F, 1),
-                       std::span<ibm::V3>(&T, 1));
-        ibm::advance(s, F + Fg, T);
+        sphere.step();
         r.steps = n + 1;
         const double un = up * s.v[2];
         if (!std::isfinite(un) || std::abs(un) > 1.5 * u_target) {

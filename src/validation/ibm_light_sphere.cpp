@@ -31,6 +31,7 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "ibm_free_sphere.hpp"
 
 namespace {
 using namespace bridgelb;
@@ -74,19 +75,11 @@ RiseRun run_rise(double density, double d, int nx, int nz, double nu, double g, 
     s.x = {0.5 * nx - 0.5, 0.5 * nx - 0.5, z0 - 0.5};
     const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
     const ibm::V3 Fg{0, 0, -(density - 1.0) * V * g};
-    ibm::ResolvedCoupling cp;
-    ibm::Body b{s.x, s.v, s.w, s.radius};
-    cp.initialise(fl, std::span<const ibm::Body>(&b, 1));
-    ibm::V3 F, T;
+    validation::FreeSphere sphere(fl, s, Fg);
     long long n_max = std::llround(40.0 * nz / 0.05);
     if (const char* ns = std::getenv("BRIDGELB_LIGHT_SPHERE_STEPS")) n_max = std::atoll(ns);
     for (long long n = 0; n < n_max; ++n) {
-        b = {s.x, s.v, s.w, s.radius};
-        cp.before_fluid(fl, std::span<const ibm::Body>(&b, 1));
-        fl.step();
-        cp.after_fluid(fl, std::span<const ibm::Body>(&b, 1), std::span<ibm::V3>(&F, 1),
-                       std::span<ibm::V3>(&T, 1));
-        ibm::advance(s, F + Fg, T);
+        sphere.step();
         r.steps = n + 1;
         const double u = up * s.v[2];
         if (!std::isfinite(u) || std::abs(u) > 0.3) {  // beyond any lattice speed: diverged

@@ -27,6 +27,7 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "ibm_free_sphere.hpp"
 
 namespace {
 using namespace bridgelb;
@@ -70,9 +71,7 @@ validation::Result settling_sphere() {
     s.x = {0.5 * nx - 0.5, 0.5 * ny - 0.5, z0 / dx - 0.5};  // cell centres at integers
     const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
     const ibm::V3 Fg{0, 0, -(s.density - 1.0) * V * g_lat};
-    ibm::ResolvedCoupling cp;
-    ibm::Body b{s.x, s.v, s.w, s.radius};
-    cp.initialise(fl, std::span<const ibm::Body>(&b, 1));
+    validation::FreeSphere sphere(fl, s, Fg);
     std::ofstream csv;
     if (auto dir = validation::output_dir(); !dir.empty()) {
         const bool standard = cells_per_d == 12 && u_lat == 0.04;
@@ -83,13 +82,8 @@ validation::Result settling_sphere() {
     double umax = 0, tmax = 0;
     long long n = 0;
     const long long n_end = std::llround(1.6 / dt);
-    ibm::V3 F, T;
     for (; n < n_end; ++n) {
-        b = {s.x, s.v, s.w, s.radius};
-        cp.before_fluid(fl, std::span<const ibm::Body>(&b, 1));
-        fl.step();
-        cp.after_fluid(fl, std::span<const ibm::Body>(&b, 1), std::span<ibm::V3>(&F, 1), std::span<ibm::V3>(&T, 1));
-        ibm::advance(s, F + Fg, T);
+        sphere.step();
         const double uz = -s.v[2] * dx / dt, h = (s.x[2] + 0.5) * dx;
         if (uz > umax) umax = uz, tmax = (n + 1) * dt;
         if (csv && n % 10 == 0) csv << (n + 1) * dt << "," << h << "," << uz << "\n";
@@ -109,7 +103,7 @@ validation::Result settling_sphere() {
     r.extra["lattice"] = {{"d_cells", cells_per_d}, {"box", {nx, ny, nz}}, {"dx_m", dx}, {"dt_s", dt},
                           {"nu_lat", nu}, {"tau", 3 * nu + 0.5}, {"g_lat", g_lat}, {"steps", n}};
     r.extra["release_centre_height_m"] = z0;
-    r.extra["retraction_dx"] = cp.forcing().params().retraction;
+    r.extra["retraction_dx"] = sphere.coupling().forcing().params().retraction;
     r.extra["virtual_mass_CV"] = s.cv();
     return r;
 }

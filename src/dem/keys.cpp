@@ -102,32 +102,33 @@ void add_dem_keys(Schema& s) {
     s.add(vec3_key("dem.insert.velocity", "m/s", "initial velocity of inserted particles", std::vector<double>{0, 0, 0}));
     s.add(int_key("dem.insert.max_attempts", "random tries per particle before insertion gives up", 5000, 1, 1e9));
 
+    // The shape of an inlet: [dem.inject]'s own (defaults) and each further [[dem.inject.inlet]]
+    // of the same stream (centre and direction required), e.g. both ends of a pipe that both
+    // feed a fracture.
+    auto inlet_shape = [&](const std::string& p, bool further) {
+        Key c = vec3_key(p + "centre", "m",
+                         further ? "centre of a further inlet of the [dem.inject] stream (same concentration, mix and window)"
+                                 : "inlet centre",
+                         further ? std::nullopt : std::optional(std::vector<double>{0, 0, 0}));
+        Key d = vec3_key(p + "direction", "1", further ? "flow direction through this inlet" : "flow direction through the inlet",
+                         further ? std::nullopt : std::optional(std::vector<double>{1, 0, 0}));
+        c.required = d.required = further;
+        s.add(c);
+        s.add(d);
+        s.add(vec3_key(p + "axis", "1", "in-plane axis of a rectangular inlet", std::vector<double>{0, 1, 0}));
+        s.add(real_key(p + "half_width", "m", "rectangular inlet: half size along axis", 1e-3, 0, kInf));
+        s.add(real_key(p + "half_height", "m", "rectangular inlet: half size across axis", 1e-3, 0, kInf));
+        s.add(real_key(p + "radius", "m", "circular inlet radius (0: rectangular)", 0.0, 0, kInf));
+    };
     s.add(bool_key("dem.inject.enabled", "inject particles continuously through an inlet", false));
-    s.add(vec3_key("dem.inject.centre", "m", "inlet centre", std::vector<double>{0, 0, 0}));
-    s.add(vec3_key("dem.inject.direction", "1", "flow direction through the inlet", std::vector<double>{1, 0, 0}));
-    s.add(vec3_key("dem.inject.axis", "1", "in-plane axis of a rectangular inlet", std::vector<double>{0, 1, 0}));
-    s.add(real_key("dem.inject.half_width", "m", "rectangular inlet: half size along axis", 1e-3, 0, kInf));
-    s.add(real_key("dem.inject.half_height", "m", "rectangular inlet: half size across axis", 1e-3, 0, kInf));
-    s.add(real_key("dem.inject.radius", "m", "circular inlet radius (0: rectangular)", 0.0, 0, kInf));
+    inlet_shape("dem.inject.", false);
+    inlet_shape("dem.inject.inlet[].", true);
     s.add(real_key("dem.inject.concentration", "1", "solids volume fraction of the injected stream", 0.1, 0, 1));
     s.add(real_key("dem.inject.speed", "m/s", "speed of injected particles", 0.1, 0, kInf));
     s.add(real_key("dem.inject.start", "s", "injection start", 0.0, 0, kInf));
     s.add(real_key("dem.inject.stop", "s", "injection end", 1e30, 0, kInf));
     s.add(names_key("dem.inject.species", "species to inject (default: all)"));
     s.add(real_array_key("dem.inject.species_fractions", "1", "share of each injected species by volume (sum 1; default equal)", std::nullopt));
-    // Further inlets of the same stream ([[dem.inject.inlet]]): e.g. both ends of a pipe that
-    // both feed a fracture.
-    const std::string inlet = "dem.inject.inlet[].";
-    Key ic = vec3_key(inlet + "centre", "m", "centre of a further inlet of the [dem.inject] stream (same concentration, mix and window)", std::nullopt);
-    ic.required = true;
-    s.add(ic);
-    Key id = vec3_key(inlet + "direction", "1", "flow direction through this inlet", std::nullopt);
-    id.required = true;
-    s.add(id);
-    s.add(vec3_key(inlet + "axis", "1", "in-plane axis of a rectangular inlet", std::vector<double>{0, 1, 0}));
-    s.add(real_key(inlet + "half_width", "m", "rectangular inlet: half size along axis", 1e-3, 0, kInf));
-    s.add(real_key(inlet + "half_height", "m", "rectangular inlet: half size across axis", 1e-3, 0, kInf));
-    s.add(real_key(inlet + "radius", "m", "circular inlet radius (0: rectangular)", 0.0, 0, kInf));
 }
 
 }  // namespace

@@ -718,9 +718,12 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
             monitor();
             long long wb, fr;
             region_counts(wb, fr);
+            const study::LossRow& row = st.loss->rows().back();
             progress.update(st.step, st.time,
-                            fmt::format(" Q/Q0 = {:.3f}, grains {} wellbore / {} fracture / {} lost{}", q_ratio(), wb, fr,
-                                        lost(), st.bridge.formed ? ", bridged" : ""));
+                            fmt::format(" Q = {:.3g} cm³/s, Q/Q0 = {:.3f}, V/V_f = {:.2f} ({:.3g} cm³ lost), Δp = {:.3g} Pa, "
+                                        "grains {} wellbore / {} fracture / {} lost{}",
+                                        row.s.q_out * 1e6, q_ratio(), row.passed_ratio, row.passed_volume * 1e6, row.s.dp,
+                                        wb, fr, lost(), st.bridge.formed ? ", bridged" : ""));
         }
         const bool fluid_due = every > 0 && st.step % every == 0, grains_due = pevery > 0 && st.step % pevery == 0;
         if (fluid_due || grains_due) write_frame(fluid_due, grains_due);

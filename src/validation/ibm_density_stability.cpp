@@ -25,16 +25,14 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "clift_drag.hpp"
 #include "ibm_free_sphere.hpp"
 
 namespace {
 using namespace bridgelb;
 using ibm::operator+;
 
-double cd_clift(double re) {
-    if (re <= 20) return 24 / re * (1 + 0.1315 * std::pow(re, 0.82 - 0.05 * std::log10(re)));
-    return 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
-}
+using validation::cd_clift;  // clift_drag.hpp
 
 double env_or(const char* name, double def) {
     const char* s = std::getenv(name);

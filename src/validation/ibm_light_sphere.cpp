@@ -31,16 +31,14 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "clift_drag.hpp"
 #include "ibm_free_sphere.hpp"
 
 namespace {
 using namespace bridgelb;
 using ibm::operator+;
 
-double cd_clift(double re) {
-    if (re <= 20) return 24 / re * (1 + 0.1315 * std::pow(re, 0.82 - 0.05 * std::log10(re)));
-    return 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
-}
+using validation::cd_clift;  // clift_drag.hpp
 
 /// Unbounded terminal speed of a sphere with |ρ_p/ρ_f − 1| g (lattice units, ρ_f = 1).
 double terminal_clift(double d, double drho, double g, double nu) {

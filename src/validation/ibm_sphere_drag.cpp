@@ -25,15 +25,12 @@
 #include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
+#include "clift_drag.hpp"
 
 namespace {
 using namespace bridgelb;
 
-/// Clift, Grace & Weber (1978) Table 5.2, the two branches below Re = 260.
-double cd_clift(double re) {
-    if (re <= 20) return 24 / re * (1 + 0.1315 * std::pow(re, 0.82 - 0.05 * std::log10(re)));
-    return 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
-}
+using validation::cd_clift;  // clift_drag.hpp
 
 struct DragRun {
     double cd = 0, cd_prev = 0;

@@ -51,11 +51,7 @@ StabRun run_one(double density, double d, double nu, long long n_steps, double u
     StabRun r;
     r.density = density;
     const int nx = int(std::lround(4 * d)), nz = int(std::lround(8 * d));
-    lbm::Fluid<> fl(nx, nx, nz);
-    fl.set_viscosity(nu);
-    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
-    for (int f = 0; f < 6; ++f) fl.set_face(lbm::Face(f), lbm::FaceCondition::wall());
-    fl.initialise(1.0, {0, 0, 0});
+    auto fl = validation::closed_box_fluid(nx, nx, nz, nu);
     ibm::Sphere s;
     s.radius = 0.5 * d, s.density = density;
     if (std::getenv("BRIDGELB_STABILITY_CV")) s.virtual_mass = env_or("BRIDGELB_STABILITY_CV", 1);

@@ -12,6 +12,17 @@
 
 namespace bridgelb::validation {
 
+/// A closed box of fluid at rest (walls on all six faces), TRT with Λ = 3/16: the vessel of the
+/// free-sphere cases.
+inline lbm::Fluid<> closed_box_fluid(int nx, int ny, int nz, double nu) {
+    lbm::Fluid<> fl(nx, ny, nz);
+    fl.set_viscosity(nu);
+    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
+    for (int f = 0; f < 6; ++f) fl.set_face(lbm::Face(f), lbm::FaceCondition::wall());
+    fl.initialise(1.0, {0, 0, 0});
+    return fl;
+}
+
 class FreeSphere {
 public:
     FreeSphere(lbm::Fluid<>& fluid, ibm::Sphere& sphere, const ibm::V3& extra_force)

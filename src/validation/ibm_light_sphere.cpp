@@ -58,11 +58,7 @@ struct RiseRun {
 /// −1 falls from near the top. Speed along the motion, lattice units.
 RiseRun run_rise(double density, double d, int nx, int nz, double nu, double g, int up) {
     RiseRun r;
-    lbm::Fluid<> fl(nx, nx, nz);
-    fl.set_viscosity(nu);
-    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
-    for (int f = 0; f < 6; ++f) fl.set_face(lbm::Face(f), lbm::FaceCondition::wall());
-    fl.initialise(1.0, {0, 0, 0});
+    auto fl = validation::closed_box_fluid(nx, nx, nz, nu);
     ibm::Sphere s;
     s.radius = 0.5 * d, s.density = density;
     // The default C_V of ibm/motion.hpp (2.75 here, 1.75 for the twin); the former fixed C_V = 1

@@ -58,11 +58,7 @@ validation::Result settling_sphere() {
     const double dx = d / cells_per_d, u_lat = env("BRIDGELB_SETTLING_ULAT", 0.04), dt = u_lat * dx / u_ref;
     const double nu = mu / rho_f * dt / (dx * dx), g_lat = g * dt * dt / dx;
     const int nx = int(std::lround(box[0] / dx)), ny = int(std::lround(box[1] / dx)), nz = int(std::lround(box[2] / dx));
-    lbm::Fluid<> fl(nx, ny, nz);
-    fl.set_viscosity(nu);
-    fl.set_collision(lbm::CollisionKind::trt, 3.0 / 16.0);
-    for (int f = 0; f < 6; ++f) fl.set_face(lbm::Face(f), lbm::FaceCondition::wall());
-    fl.initialise(1.0, {0, 0, 0});
+    auto fl = validation::closed_box_fluid(nx, ny, nz, nu);
     ibm::Sphere s;
     s.radius = 0.5 * cells_per_d, s.density = rho_p / rho_f;
     s.x = {0.5 * nx - 0.5, 0.5 * ny - 0.5, z0 / dx - 0.5};  // cell centres at integers

@@ -29,15 +29,22 @@ void add_coupling_keys(Schema& s) {
                    true));
     s.add(bool_key("coupling.lubrication",
                    "resolved mode: add the unresolved squeeze-film force (ibm/lubrication_loads.hpp) to every "
-                   "grain pair and grain-wall gap below coupling.lubrication_cutoff, from each DEM substep's gaps "
+                   "grain pair and grain-wall gap closer than 2.2 cells (where the delta kernels overlap), from each DEM substep's gaps "
                    "and approach speeds, with the mud's apparent viscosity at the film's shear rate; the "
                    "unresolved mode ignores it (its drag law holds no gaps)",
                    true));
     s.add(real_key("coupling.lubrication_cutoff", "dx",
-                   "resolved mode: gap between hydrodynamic surfaces below which the lubrication force acts, in "
-                   "lattice cells (0.75: calibrated at tau = 1, validation lubrication; the lattice resolves the "
-                   "film above it)",
-                   0.75, 0.05, 5.0));
+                   "resolved mode: gap between hydrodynamic surfaces below which the lattice's film force stops "
+                   "growing and the lubrication force adds the rest, in lattice cells; negative: the calibration "
+                   "at the case's tau (ibm/lubrication.hpp; 0.725 at tau = 1, 0.5 at tau = 0.65; validation "
+                   "lubrication, for 2 forcing sweeps)",
+                   -1.0, -1.0, 5.0));
+    s.add(real_key("coupling.lubrication_film_offset", "dx",
+                   "resolved mode: the lattice's film between two grains acts as a gap narrower by twice this "
+                   "(once at a wall) where their delta kernels overlap; the lubrication force removes that excess. "
+                   "Negative: the calibration at the case's tau (0 at tau = 1, 0.07 at tau = 0.65; validation "
+                   "lubrication, for 2 forcing sweeps)",
+                   -1.0, -1.0, 1.0));
     s.add(int_key("coupling.forcing_sweeps", "resolved mode: multi-direct forcing sweeps per step", 2, 1, 10));
     s.add(string_key("coupling.loss_face",
                      "domain face whose outflow is the loss rate (auto: y_max, the fracture outlet of the wellbore "

@@ -342,8 +342,14 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     // Gaps that carried a force, summed over substeps (this run segment: not checkpointed).
     long long lub_pair_substeps = 0, lub_wall_substeps = 0;
     if (mode == "resolved" && c.flag("coupling.lubrication")) {
+        // (ε, h_c) of the calibration at the reference τ, unless the case sets them (≥ 0).
+        const ibm::LubricationParams cal = ibm::lubrication_calibration(conv.tau());
+        const double hc = c.real("coupling.lubrication_cutoff");
+        const double eps = c.real("coupling.lubrication_film_offset");
         ibm::LubricationSettings ls;
-        ls.cutoff = c.real("coupling.lubrication_cutoff") * conv.dx();
+        ls.cutoff = (hc < 0 ? cal.cutoff : hc) * conv.dx();
+        ls.film_offset = (eps < 0 ? cal.film_offset : eps) * conv.dx();
+        ls.range = std::max(cal.range * conv.dx(), ls.cutoff);
         ls.offset = ibm::hydrodynamic_offset(conv.tau()) * conv.dx();
         ls.dt = dt / p.substeps;
         // Skin of one cell: a grain moving further in a fluid step stops the run (below).
@@ -519,6 +525,8 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         j["lubrication"] = {{"enabled", lub.has_value()}};
         if (lub)
             j["lubrication"].update({{"cutoff_dx", lub->settings().cutoff / conv.dx()},
+                                     {"film_offset_dx", lub->settings().film_offset / conv.dx()},
+                                     {"range_dx", lub->settings().range / conv.dx()},
                                      {"hydrodynamic_offset_dx", lub->settings().offset / conv.dx()},
                                      {"viscosity_range_pa_s", {mu_lo, mu_hi}},
                                      {"pair_gap_substeps", lub_pair_substeps},

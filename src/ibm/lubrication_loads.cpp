@@ -25,22 +25,22 @@ Vec3 wall_normal(const PointField& wall, const Vec3& x, double e) {
 
 double LubricationLoads::magnitude(const GapViscosity& mu, const Vec3& mid, double a1, double a2,
                                    double h, double vn, double m_red) const {
-    if (h >= s_.cutoff || vn == 0) return 0.0;
+    if (h >= s_.range || vn == 0) return 0.0;
     const double as = reduced_radius(a1, a2);
     const double hh = std::max(h, s_.min_gap_frac * as);
     const double shear = std::abs(vn) * std::sqrt(as / hh) / hh;
-    const double f = lubrication_force(mu(mid, shear), a1, a2, h, vn,
-                                       LubricationParams{s_.cutoff, s_.min_gap_frac});
-    if (!(s_.dt > 0) || f == 0 || !(m_red > 0)) return f;
+    const LubricationParams p{s_.cutoff, s_.min_gap_frac, s_.film_offset, s_.range};
+    const double f = lubrication_force(mu(mid, shear), a1, a2, h, vn, p);
+    if (!(s_.dt > 0) || !(f / vn > 0) || !(m_red > 0)) return f;
     const double c = f / vn;  // ≥ 0: the damping coefficient of this gap
     return m_red * vn * -std::expm1(-c * s_.dt / m_red) / s_.dt;
 }
 
 void LubricationLoads::build(const LubricationGrains& g, const PointField& wall) {
     const std::size_t n = g.x.size();
-    // A pair or a wall gap can fall below h_c before the next build only if it is below
-    // h_c + margin now (each grain moves less than margin/2 between builds).
-    const double reach = s_.cutoff + margin_;
+    // A pair or a wall gap can fall below h_r before the next build only if it is below
+    // h_r + margin now (each grain moves less than margin/2 between builds).
+    const double reach = s_.range + margin_;
     std::vector<double> rh(n);
     for (std::size_t i = 0; i < n; ++i) rh[i] = g.r[i] + s_.offset;
     dem::find_pairs(std::vector<Vec3>(g.x.begin(), g.x.end()), rh, reach, pi_, pj_);
@@ -57,7 +57,7 @@ void LubricationLoads::add(const LubricationGrains& g, const PointField& wall,
                            const GapViscosity& mu, std::span<Vec3> f) {
     const std::size_t n = g.x.size();
     active_pairs_ = active_walls_ = 0;
-    if (n == 0 || !(s_.cutoff > 0)) return;
+    if (n == 0 || !(s_.range > 0)) return;
     bool stale = !built_ || x_build_.size() != n;
     for (std::size_t i = 0; i < n && !stale; ++i)
         stale = (g.x[i] - x_build_[i]).norm() > 0.5 * margin_;
@@ -71,7 +71,7 @@ void LubricationLoads::add(const LubricationGrains& g, const PointField& wall,
         const double dist = d.norm();
         const double ai = g.r[i] + s_.offset, aj = g.r[j] + s_.offset;
         const double h = dist - ai - aj;
-        if (h >= s_.cutoff || !(dist > 0)) continue;
+        if (h >= s_.range || !(dist > 0)) continue;
         const Vec3 e = d / dist;                     // from i to j
         const double vn = (g.v[i] - g.v[j]).dot(e);  // > 0 approaching
         const Vec3 mid = g.x[i] + e * (ai + 0.5 * std::max(h, 0.0));
@@ -85,7 +85,7 @@ void LubricationLoads::add(const LubricationGrains& g, const PointField& wall,
     for (int i : wall_) {
         const double a = g.r[i] + s_.offset;
         const double h = -wall(g.x[i]) - a;
-        if (h >= s_.cutoff) continue;
+        if (h >= s_.range) continue;
         const Vec3 nw = wall_normal(wall, g.x[i], 1e-3 * a);
         const double vn = g.v[i].dot(nw);  // > 0 approaching the wall
         const Vec3 mid = g.x[i] + nw * (a + 0.5 * std::max(h, 0.0));

@@ -104,7 +104,7 @@ validation::Result momentum_balance() {
     double worst = 0;
     long long contacts = 0, lubricated = 0;
     LubricationSettings ls;
-    ls.cutoff = LubricationParams{}.cutoff, ls.dt = 1.0;
+    ls.cutoff = LubricationParams{}.cutoff, ls.range = LubricationParams{}.range, ls.dt = 1.0;
     LubricationLoads lub(ls, 1.0);
     const GapViscosity mu = [&](const Vec3&, double) { return fl.viscosity(); };  // ρ = 1
     const int NL = N / 2;

@@ -1,5 +1,5 @@
 // Lubrication loads of a grain set (ibm/lubrication_loads.hpp): the law of lubrication.hpp per
-// gap, equal and opposite for pairs, along the wall normal for walls, nothing at h ≥ h_c; and
+// gap, equal and opposite for pairs, along the wall normal for walls, nothing at h ≥ h_r; and
 // the DEM substep split the driver relies on.
 #include <gtest/gtest.h>
 
@@ -19,9 +19,11 @@ const GapViscosity kConstMu = [](const Vec3&, double) { return kMu; };
 
 LubricationSettings settings(double offset = 0.0) {
     LubricationSettings s;
-    s.cutoff = 0.75 * kDx, s.offset = offset;
+    s.cutoff = 0.75 * kDx, s.offset = offset, s.range = 2.2 * kDx;
     return s;
 }
+// The law's parameters in SI, as settings() gives them.
+const LubricationParams kLaw{0.75 * kDx, 0.01, 0.0, 2.2 * kDx};
 }  // namespace
 
 TEST(IbmLubricationLoads, ApproachingPairGetsTheLawEqualAndOpposite) {
@@ -33,7 +35,7 @@ TEST(IbmLubricationLoads, ApproachingPairGetsTheLawEqualAndOpposite) {
     std::vector<Vec3> f(2, Vec3::Zero());
     LubricationLoads lub(settings(delta), kDx);
     lub.add({x, vel, r, {}}, {}, kConstMu, f);
-    const double F = lubrication_force(kMu, r1 + delta, r2 + delta, h, 1.5 * v, {0.75 * kDx});
+    const double F = lubrication_force(kMu, r1 + delta, r2 + delta, h, 1.5 * v, kLaw);
     ASSERT_GT(F, 0);
     EXPECT_EQ(lub.active_pairs(), 1u);
     // repulsive: grain 0 pushed back along −e, grain 1 along +e, with the law's magnitude
@@ -51,7 +53,7 @@ TEST(IbmLubricationLoads, SeparatingPairIsPulledTogether) {
     lub.add({x, vel, rr, {}}, {}, kConstMu, f);
     EXPECT_GT(f[0].x(), 0.0);  // towards grain 1
     EXPECT_LT(f[1].x(), 0.0);
-    EXPECT_NEAR(f[1].x(), lubrication_force(kMu, r, r, h, -2 * v, {0.75 * kDx}), 1e-15);
+    EXPECT_NEAR(f[1].x(), lubrication_force(kMu, r, r, h, -2 * v, kLaw), 1e-15);
 }
 
 TEST(IbmLubricationLoads, SphereApproachingAPlaneWall) {
@@ -64,7 +66,7 @@ TEST(IbmLubricationLoads, SphereApproachingAPlaneWall) {
     LubricationLoads lub(settings(), kDx);
     lub.add({x, vel, rr, {}}, wall, kConstMu, f);
     EXPECT_EQ(lub.active_walls(), 1u);
-    const double F = lubrication_force(kMu, r, 0.0, h, v, {0.75 * kDx});
+    const double F = lubrication_force(kMu, r, 0.0, h, v, kLaw);
     EXPECT_NEAR(f[0].z(), F, 1e-9 * F);  // pushed away from the wall, a* = a
     EXPECT_NEAR(f[0].x(), 0.0, 1e-9 * F);
     EXPECT_NEAR(f[0].y(), 0.0, 1e-9 * F);
@@ -87,7 +89,7 @@ TEST(IbmLubricationLoads, ViscosityIsAskedAtTheFilmShearRate) {
     EXPECT_NEAR(seen, gd, 1e-9 * gd);
     EXPECT_NEAR((at - Vec3(r + h / 2, 0, 0)).norm(), 0.0, 1e-15);
     EXPECT_NEAR(f[1].x(),
-                lubrication_force(0.97 * std::pow(gd, 0.477 - 1), r, r, h, v, {0.75 * kDx}), 1e-12);
+                lubrication_force(0.97 * std::pow(gd, 0.477 - 1), r, r, h, v, kLaw), 1e-12);
 }
 
 TEST(IbmLubricationLoads, NothingAtOrBeyondTheCutoff) {
@@ -131,7 +133,7 @@ TEST(IbmLubricationLoads, ManyGrainsMatchAllPairsAndConserveMomentum) {
             const Vec3 d = x[j] - x[i];
             const Vec3 e = d.normalized();
             const double F = lubrication_force(kMu, r[i], r[j], d.norm() - r[i] - r[j],
-                                               (v[i] - v[j]).dot(e), {0.75 * kDx});
+                                               (v[i] - v[j]).dot(e), kLaw);
             if (F != 0) ++active;
             ref[i] -= F * e, ref[j] += F * e;
         }

@@ -160,17 +160,22 @@ def main(src, out):
     p = os.path.join(src, "ibm-lubrication.csv")
     if os.path.exists(p):
         d = read(p)
-        fig, ax = plt.subplots(figsize=(5.2, 3.6))
+        fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.6), sharey=True)
         for k in sorted(set(d["run"])):
             m = d["run"] == k
-            lab = f"a = {d['a_dx'][m][0]:.0f} dx, τ = {d['tau'][m][0]:.2f}"
-            l, = ax.loglog(d["gap_over_d"][m], d["F_total"][m], "o-", label=lab + ": resolved + correction")
-            ax.loglog(d["gap_over_d"][m], d["F_resolved"][m], "x:", color=l.get_color(), label=lab + ": resolved only")
-            ax.loglog(d["gap_over_d"][m], d["F_reference"][m], "-", color="k", lw=0.6)
-        ax.set_xlabel("gap h / d between the hydrodynamic surfaces a + δ(τ)")
-        ax.set_ylabel("F / (6π μ a v)")
-        ax.set_title("black: a/2h + (9/20) ln(a/h) + C (δ = 0 at τ = 1, 0.0225 dx at τ = 0.65)", fontsize=8)
-        ax.legend(fontsize=6)
+            cal = d["calibration"][m][0] > 0
+            lab = f"a = {d['a_dx'][m][0]:.0f}, τ = {d['tau'][m][0]:.2f}" + (" (calibration)" if cal else "")
+            style = "x--" if cal else "o-"
+            for ax, col in zip(axes, ("F_resolved", "F_total")):
+                ax.plot(d["gap_over_d"][m], 100 * (d[col][m] / d["F_reference"][m] - 1), style, ms=4, label=lab)
+        for ax, title in zip(axes, ("resolved force only", "resolved + lubrication correction")):
+            ax.axhspan(-10, 10, color="0.9", zorder=0)
+            ax.set_xscale("log")
+            ax.set_xlabel("gap h / d between the hydrodynamic surfaces a + δ(τ)")
+            ax.set_title(title, fontsize=9)
+        axes[0].set_ylabel("F / F_law − 1 (%)")
+        axes[1].legend(fontsize=6, ncol=2)
+        fig.suptitle("F_law = 6πμav [a/2h + (9/20) ln(a/h) + C]; grey: the ±10 % gate", fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ibm-lubrication.png"), dpi=120)
 

@@ -4,39 +4,88 @@
 // of centres is F = −6π μ a*² v_n / h (a* = a₁a₂/(a₁+a₂), h the surface gap, v_n the approach
 // speed; Brenner 1961, Chem. Eng. Sci. 16:242; Kim & Karrila 1991, "Microhydrodynamics", §9);
 // a sphere and a plane wall is the limit a₂ → ∞ (a* = a₁). The resolved flow already carries
-// the part of this force that the grid sees, so only the unresolved remainder is added below a
-// cut-off gap h_c (0.75 dx, calibrated), as Nguyen & Ladd (2002, Phys. Rev. E 66:046708) and
-// Costa et al. (2015, Phys. Rev. E 92:053012) do:
-//   F = −6π μ a*² v_n (1/h − 1/h_c)   for h_min ≤ h < h_c,  with h clamped at h_min below,
-// zero for h ≥ h_c (continuous there). h_min (a fraction of a*, roughness) keeps it finite at
-// contact, where the DEM contact takes over. Lattice units; v_n > 0 when approaching. h is the
-// gap between the hydrodynamic surfaces, radius a + δ(τ) (ibm/hydrodynamic_radius.hpp; δ = 0
-// at the calibration τ = 1).
+// the part of this force that the grid sees, so only the difference between the law and what
+// the lattice gives is added, as Nguyen & Ladd (2002, Phys. Rev. E 66:046708) and Costa et al.
+// (2015, Phys. Rev. E 92:053012) do with a cut-off h_c below which the lattice force stops
+// growing.
+//
+// What the immersed-boundary lattice gives near contact (validation `lubrication`, two spheres
+// of a = 6 and 8 dx, TRT, 2 forcing sweeps): once the two surfaces' delta kernels overlap
+// (h below ≈ 2 dx) the resolved force follows the law at a film gap narrower than h,
+// h − 2ε, down to h − 2ε ≈ h_c, and stays flat below. ε depends on τ: the marker slip that the
+// sweeps leave is ∝ ν, so at small τ the film fluid is held more firmly than the gap's width
+// allows (ε ≈ 0.07 dx at τ = 0.65), at τ = 1 it is not (ε ≈ 0). The correction is the law at h
+// minus the law at the lattice's film gap g(h) = max(h − n ε, h_c), n = 2 for a pair and 1 for
+// a sphere at a wall (the walls are bounce-back surfaces, not kernels: uncalibrated), set to
+// zero at the kernel-overlap range h_r (continuous there):
+//   F = 6π μ a*² v_n [(1/h − 1/g(h)) − (1/h_r − 1/g(h_r))]   for h < h_r, 0 beyond,
+// with h clamped at h_min = min_gap_frac · a* below (roughness: the DEM contact takes over).
+// F > 0 is repulsive when approaching; below h_c it adds the film the lattice misses, above it
+// (where ε > 0) it removes the excess. Lattice or SI units alike (lengths in one unit). h is
+// the gap between the hydrodynamic surfaces, radius a + δ(τ) (ibm/hydrodynamic_radius.hpp).
+// (ε, h_c) per τ: lubrication_calibration(), fitted on a = 6 dx.
 #include <algorithm>
+#include <array>
 #include <numbers>
 
 namespace bridgelb::ibm {
 
 struct LubricationParams {
-    /// h_c (dx), calibrated on two a = 6 dx spheres at τ = 1 (validation `lubrication`: the
-    /// resolved IB force follows the Stokes law down to h ≈ 1 dx there, so the former 2 dx
-    /// counted the film twice, +33 % at h = 0.6 dx). The resolved near-contact force depends on
-    /// τ (+16 % at τ = 0.65 with no correction at all), so no single h_c holds for every τ.
+    /// h_c: the lattice's film gap stops narrowing below it (calibrated: 0.75 dx at τ = 1).
     double cutoff = 0.75;
-    double min_gap_frac = 0.01; ///< h_min = min_gap_frac · a*
+    double min_gap_frac = 0.01;  ///< h_min = min_gap_frac · a*
+    /// ε: the lattice's film acts as a gap narrower by ε per kernel surface (0 at τ = 1).
+    double film_offset = 0.0;
+    /// h_r: no correction at or beyond this gap. 2.2 dx: the Roma kernels (half-width 1.5 dx)
+    /// of two markers shells retracted by 0.39 dx each overlap below it.
+    double range = 2.2;
 };
 
 /// Reduced radius a₁a₂/(a₁+a₂); a2 ≤ 0 means a plane wall (a* = a1).
 inline double reduced_radius(double a1, double a2) { return a2 > 0 ? a1 * a2 / (a1 + a2) : a1; }
 
 /// Magnitude of the correction force along the line of centres (positive = repulsive when
-/// approaching, attractive when separating), for dynamic viscosity mu, gap h, approach speed vn.
+/// approaching), for dynamic viscosity mu, gap h, approach speed vn; a2 ≤ 0: a plane wall.
 inline double lubrication_force(double mu, double a1, double a2, double h, double vn,
                                 const LubricationParams& p = {}) {
-    if (h >= p.cutoff) return 0.0;
+    if (h >= p.range) return 0.0;
     const double as = reduced_radius(a1, a2);
+    const double shift = (a2 > 0 ? 2.0 : 1.0) * p.film_offset;
+    auto film_gap = [&](double x) { return std::max({x - shift, p.cutoff, p.min_gap_frac * as}); };
     const double hh = std::max(h, p.min_gap_frac * as);
-    return 6.0 * std::numbers::pi * mu * as * as * vn * (1.0 / hh - 1.0 / p.cutoff);
+    const double excess = 1.0 / hh - 1.0 / film_gap(h);
+    const double at_range = 1.0 / p.range - 1.0 / film_gap(p.range);
+    return 6.0 * std::numbers::pi * mu * as * as * vn * (excess - at_range);
+}
+
+/// (ε, h_c) in dx at relaxation time τ for the default forcing (2 sweeps, Roma kernel, r_d =
+/// 0.39): the fit of validation `lubrication` on a = 6 dx, linear in τ between the rows, end
+/// rows outside. Other forcing settings are not calibrated.
+struct LubricationCalibration {
+    double tau, film_offset, cutoff;
+};
+inline constexpr std::array<LubricationCalibration, 5> kLubricationTable{
+    {{0.55, 0.095, 0.3}, {0.6, 0.080, 0.425}, {0.65, 0.070, 0.5}, {0.8, 0.030, 0.6},
+     {1.0, 0.0, 0.75}}};
+
+inline LubricationParams lubrication_calibration(double tau) {
+    LubricationParams p;
+    const auto& t = kLubricationTable;
+    auto set = [&](double e, double hc) { p.film_offset = e, p.cutoff = hc; };
+    if (tau <= t.front().tau) {
+        set(t.front().film_offset, t.front().cutoff);
+    } else if (tau >= t.back().tau) {
+        set(t.back().film_offset, t.back().cutoff);
+    } else {
+        for (std::size_t i = 1; i < t.size(); ++i)
+            if (tau <= t[i].tau) {
+                const double s = (tau - t[i - 1].tau) / (t[i].tau - t[i - 1].tau);
+                set(t[i - 1].film_offset + s * (t[i].film_offset - t[i - 1].film_offset),
+                    t[i - 1].cutoff + s * (t[i].cutoff - t[i - 1].cutoff));
+                break;
+            }
+    }
+    return p;
 }
 
 }  // namespace bridgelb::ibm

@@ -1,7 +1,7 @@
 #pragma once
 // The lubrication loads of a set of resolved grains: the unresolved squeeze-film force of
 // lubrication.hpp (Brenner 1961; Nguyen & Ladd 2002; Costa et al. 2015) for every particle pair
-// and every particle–wall gap below the cut-off h_c, along the line of centres (pairs) or the
+// and every particle–wall gap below its range h_r, along the line of centres (pairs) or the
 // wall normal. Pair forces are equal and opposite, so the grains' total momentum changes only
 // by the wall terms. SI throughout (m, m/s, kg, Pa·s, N); the driver calls it once per DEM
 // substep with that substep's positions and velocities (the design of ibm/coupling.hpp).
@@ -27,7 +27,8 @@
 // impulse that the force alone would give the gap's normal relative motion over Δt,
 //   F = m* v_n (1 − exp(−c Δt/m*))/Δt   (→ c v_n for c Δt ≪ m*),
 // which can slow the approach (or separation) to rest but never reverse it; Δt = 0 gives the
-// plain law.
+// plain law. Where the correction is negative (it removes the lattice's excess film force,
+// ε > 0) it is bounded by 6π μ a*² ε n/(h_c (h_c + ε n)) per unit speed and applied plainly.
 #include <cstddef>
 #include <functional>
 #include <span>
@@ -46,6 +47,8 @@ struct LubricationGrains {
 
 struct LubricationSettings {
     double cutoff = 0;                                       ///< h_c (m)
+    double film_offset = 0;                                  ///< ε (m), lubrication.hpp
+    double range = 0;                                        ///< h_r (m): no force beyond
     double min_gap_frac = LubricationParams{}.min_gap_frac;  ///< h_min = frac · a*
     double offset = 0;                                       ///< δ (m): hydrodynamic radius a + δ
     double dt = 0;  ///< substep (s); > 0 bounds each gap's impulse (above)

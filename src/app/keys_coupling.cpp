@@ -36,7 +36,7 @@ void add_coupling_keys(Schema& s) {
     s.add(real_key("coupling.lubrication_cutoff", "dx",
                    "resolved mode: gap between hydrodynamic surfaces below which the lattice's film force stops "
                    "growing and the lubrication force adds the rest, in lattice cells; negative: the calibration "
-                   "at the case's tau (ibm/lubrication.hpp; 0.725 at tau = 1, 0.5 at tau = 0.65; validation "
+                   "at the case's tau (ibm/lubrication.hpp; 0.75 at tau = 1, 0.5 at tau = 0.65; validation "
                    "lubrication, for 2 forcing sweeps)",
                    -1.0, -1.0, 5.0));
     s.add(real_key("coupling.lubrication_film_offset", "dx",

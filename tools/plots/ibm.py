@@ -171,7 +171,7 @@ def main(src, out):
         for ax, title in zip(axes, ("resolved force only", "resolved + lubrication correction")):
             ax.axhspan(-10, 10, color="0.9", zorder=0)
             ax.set_xscale("log")
-            ax.set_xlabel("gap h / d between the hydrodynamic surfaces a + δ(τ)")
+            ax.set_xlabel("gap h / d (hydrodynamic surfaces a + δ(τ))", fontsize=8)
             ax.set_title(title, fontsize=9)
         axes[0].set_ylabel("F / F_law − 1 (%)")
         axes[1].legend(fontsize=6, ncol=2)

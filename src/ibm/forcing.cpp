@@ -71,7 +71,13 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     if (!fl.has_force_field()) fl.enable_force_field();
-    const std::span<double> field = fl.force_field();
+    // The field is zero outside the cells of the last call when the support declared in force
+    // is still the one that call declared (nobody has taken write access since): then
+    // clearing those cells (phase 0) leaves it zero outside this call's cells.
+    const bool clean = fl.force_support_declared() &&
+                       declared_on_ == static_cast<const void*>(&fl) &&
+                       fl.force_support_version() == declared_version_;
+    const std::span<double> field = fl.force_field();  // write access: dense until declared
     any_solid_ = fl.fluid_cells() != fl.grid().interior_cells();
     // Marker shells (rebuilt only when a radius changes) and the marker numbering.
     shells_.resize(bodies.size());
@@ -420,6 +426,26 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             }
             body_force_[std::size_t(b)] = F, body_torque_[std::size_t(b)] = Tq;
         }
+    }
+    // 7. Declare the support, this call's cells, so the fluid kernel reads the field only in
+    //    their 8-cell blocks. Unless the field was known clean (first call, restart, another
+    //    writer), one pass over it checks that it is zero outside those cells first; where it
+    //    is not, the fluid stays dense.
+    bool zero_outside = clean;
+    if (!clean) {
+        std::int64_t foreign = 0;
+#pragma omp parallel for schedule(static) reduction(+ : foreign)
+        for (std::int64_t l = 0; l < cells; ++l)
+            foreign += mark_[std::size_t(l)] != epoch &&
+                       (field[std::size_t(3 * l)] != 0.0 || field[std::size_t(3 * l + 1)] != 0.0 ||
+                        field[std::size_t(3 * l + 2)] != 0.0);
+        zero_outside = foreign == 0;
+    }
+    if (zero_outside) {
+        fl.declare_force_support(std::span<const std::int64_t>(cidx_.data(), std::size_t(ns_)));
+        declared_on_ = &fl, declared_version_ = fl.force_support_version();
+    } else {
+        declared_on_ = nullptr;
     }
     const auto t4 = clock::now();
     auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };

@@ -5,6 +5,7 @@
 #include <omp.h>
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -87,11 +88,34 @@ void Fluid<Real>::set_collision(CollisionKind kind, double magic) {
 template <class Real>
 void Fluid<Real>::enable_force_field() {
     if (field_.empty()) field_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
+    force_sparse_ = false;
 }
 template <class Real>
 void Fluid<Real>::disable_force_field() {
     field_.clear();
     field_.shrink_to_fit();
+    force_sparse_ = false;
+}
+
+template <class Real>
+void Fluid<Real>::declare_force_support(std::span<const std::int64_t> padded_cells) {
+    if (field_.empty()) throw InputError("declare_force_support: the force field is not enabled");
+    const std::int64_t C = g_.cells;
+    for (const std::int64_t i : padded_cells)
+        if (i < 0 || i >= C)
+            throw InputError("declare_force_support: padded index " + std::to_string(i) +
+                             " outside the lattice [0, " + std::to_string(C) + ")");
+    if (force_block_.empty()) force_block_.assign(std::size_t((C + 7) / 8), 0);  // once
+    for (const std::int64_t b : force_blocks_set_) force_block_[std::size_t(b)] = 0;
+    force_blocks_set_.clear();
+    for (const std::int64_t i : padded_cells) {
+        std::uint8_t& f = force_block_[std::size_t(i >> 3)];
+        if (!f) f = 1, force_blocks_set_.push_back(i >> 3);
+    }
+    force_sparse_ = true;
+    // Unique over all fluids, so a writer's remembered version cannot match another fluid's.
+    static std::atomic<std::uint64_t> declarations{0};
+    force_version_ = ++declarations;
 }
 
 template <class Real>

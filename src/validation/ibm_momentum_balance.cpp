@@ -34,7 +34,7 @@ using namespace bridgelb;
 using namespace bridgelb::ibm;
 
 
-V3 total(lbm::Fluid<>& fl, const std::vector<ibm::Sphere>& s, const ibm::ResolvedCoupling& cp, V3& fluid_part) {
+V3 total(const lbm::Fluid<>& fl, const std::vector<ibm::Sphere>& s, const ibm::ResolvedCoupling& cp, V3& fluid_part) {
     auto p = fl.total_momentum();
     V3 P{p[0], p[1], p[2]};
     auto F = fl.force_field();

@@ -185,3 +185,60 @@ TEST(IbmForcing, SweepGainStaysBelowTwoAtWallsAndContacts) {
         EXPECT_GE(g.body, 0);
     }
 }
+
+// The forcing declares its stencil cells as the field's support, so the fluid step reads the
+// field there only; the coupled run must be bitwise the one that reads it everywhere.
+TEST(IbmForcing, DeclaredSupportStepsBitwiseLikeDense) {
+    auto dense = quiescent_box(24), sparse = quiescent_box(24);
+    for (auto* f : {&dense, &sparse}) {
+        f->set_face(lbm::z_lo, lbm::FaceCondition::wall());
+        f->set_face(lbm::z_hi, lbm::FaceCondition::wall());
+        f->set_body_force({1e-6, 0, 0});
+        for (int x = 0; x < 24; ++x) f->set_solid(x, 3, 2);  // a solid row: plain and other cells
+    }
+    ForcingParams p;
+    p.sweeps = 2;
+    MultiDirectForcing md(p), ms(p);
+    // a moving, spinning sphere whose stencil crosses block edges and the solid row
+    Body b{{11.3, 7.1, 5.2}, {0.05, -0.03, 0.02}, {0.0, 0.001, 0.0}, 3.5};
+    for (int n = 0; n < 30; ++n) {
+        md.apply(dense, std::span<const Body>(&b, 1));
+        (void)dense.force_field();  // write access: this fluid steps dense
+        ms.apply(sparse, std::span<const Body>(&b, 1));
+        ASSERT_FALSE(dense.force_support_declared());
+        ASSERT_TRUE(sparse.force_support_declared()) << n;
+        EXPECT_LT(sparse.force_support_blocks(), std::size_t(sparse.grid().cells / 8 / 4));
+        dense.step(), sparse.step();
+        for (int a = 0; a < 3; ++a) b.x[a] += b.v[a];
+    }
+    ASSERT_TRUE(dense.check_health().ok);
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(md.force_on_fluid()[0][a], ms.force_on_fluid()[0][a]);
+    const auto pd = dense.raw_populations(), ps = sparse.raw_populations();
+    std::size_t diff = 0;
+    for (int q = 0; q < lbm::d3q19::Q; ++q)
+        for (int z = 0; z < 24; ++z)
+            for (int y = 0; y < 24; ++y)
+                for (int x = 0; x < 24; ++x)
+                    if (dense.is_fluid(x, y, z)) {
+                        const auto s = std::size_t(dense.slot(q, dense.grid().index(x, y, z)));
+                        diff += pd[s] != ps[s];
+                    }
+    EXPECT_EQ(diff, 0u);
+}
+
+TEST(IbmForcing, ForeignForceKeepsTheFieldDense) {
+    auto fl = quiescent_box(20);
+    MultiDirectForcing mdf;
+    Body b{{6.3, 6.1, 6.2}, {0.01, 0, 0}, {0, 0, 0}, 3.0};
+    fl.enable_force_field();
+    fl.force_field()[3 * (15 + 20 * (15 + 20 * 15))] = 1e-6;  // another writer, far away
+    mdf.apply(fl, std::span<const Body>(&b, 1));
+    EXPECT_FALSE(fl.force_support_declared());
+    fl.force_field()[3 * (15 + 20 * (15 + 20 * 15))] = 0.0;  // gone: checked again, declared
+    mdf.apply(fl, std::span<const Body>(&b, 1));
+    EXPECT_TRUE(fl.force_support_declared());
+    const auto v = fl.force_support_version();
+    mdf.apply(fl, std::span<const Body>(&b, 1));  // its own declaration: no check needed
+    EXPECT_TRUE(fl.force_support_declared());
+    EXPECT_NE(fl.force_support_version(), v);
+}

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 #include <numbers>
+#include <utility>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/lbm/fluid.hpp"
@@ -417,4 +418,108 @@ TEST(LbmFluid, InPlaceLatticeRestartsAtEitherParity) {
                     }
         EXPECT_GT(a->velocity(2, 2, 1)[0], 0.0);
     }
+}
+
+namespace {
+// A box with walls, a solid block and runs whose scalar heads and tails fall in the field's
+// support; nonzero force only at `cells` (interior x, y, z).
+std::unique_ptr<Fluid<>> forced_box(const std::vector<std::array<int, 3>>& cells) {
+    auto fl = std::make_unique<Fluid<>>(21, 10, 6);
+    fl->set_viscosity(0.09);
+    fl->set_body_force({1e-6, 0, -2e-7});
+    fl->set_face(y_lo, FaceCondition::wall());
+    fl->set_face(y_hi, FaceCondition::wall());
+    for (int x = 9; x < 12; ++x) fl->set_solid(x, 4, 3);
+    shear_wave(*fl, 0.01);  // before the force: the same initial state whatever the cells
+    fl->enable_force_field();
+    auto F = fl->force_field();
+    for (const auto& c : cells) {  // the force of a cell depends on the cell only
+        const std::int64_t l = c[0] + 21 * (c[1] + 10 * c[2]);
+        for (int a = 0; a < 3; ++a) F[std::size_t(3 * l + a)] = 1e-5 * std::sin(1.3 * double(l) + a);
+    }
+    return fl;
+}
+std::vector<std::int64_t> padded(const Fluid<>& fl, const std::vector<std::array<int, 3>>& cells) {
+    std::vector<std::int64_t> p;
+    for (const auto& c : cells) p.push_back(fl.grid().index(c[0], c[1], c[2]));
+    return p;
+}
+bool same_populations(const Fluid<>& a, const Fluid<>& b) {
+    for (int q = 0; q < d3q19::Q; ++q)
+        for (int z = 0; z < a.nz(); ++z)
+            for (int y = 0; y < a.ny(); ++y)
+                for (int x = 0; x < a.nx(); ++x)
+                    if (a.is_fluid(x, y, z) && a.population(q, x, y, z) != b.population(q, x, y, z)) return false;
+    return true;
+}
+// x = 0 and 20 are the scalar head and tail of their rows' runs, 7..9 straddle a block edge
+// of some rows, (8, 4, 3) is next to the solid cells.
+const std::vector<std::array<int, 3>> kForced = {{0, 1, 1}, {20, 1, 1}, {7, 5, 2}, {8, 5, 2}, {9, 5, 2}, {8, 4, 3}, {13, 8, 5}};
+}  // namespace
+
+TEST(LbmFluid, ForceSupportIsDenseUntilDeclared) {
+    Fluid<> fl(9, 4, 3);
+    EXPECT_THROW(fl.declare_force_support({}), InputError);  // no field
+    fl.enable_force_field();
+    EXPECT_FALSE(fl.force_support_declared());
+    const std::int64_t i = fl.grid().index(3, 2, 1);
+    const std::vector<std::int64_t> cells = {i, i, i ^ 1, fl.grid().index(8, 0, 0)};
+    fl.declare_force_support(cells);
+    EXPECT_TRUE(fl.force_support_declared());
+    EXPECT_EQ(fl.force_support_blocks(), (i >> 3) == (fl.grid().index(8, 0, 0) >> 3) ? 1u : 2u);
+    const auto v = fl.force_support_version();
+    (void)std::as_const(fl).force_field();  // reading keeps it
+    EXPECT_TRUE(fl.force_support_declared());
+    (void)fl.force_field();  // write access ends it
+    EXPECT_FALSE(fl.force_support_declared());
+    EXPECT_EQ(fl.force_support_blocks(), 0u);
+    fl.declare_force_support(cells);
+    EXPECT_NE(fl.force_support_version(), v);
+    fl.enable_force_field();
+    EXPECT_FALSE(fl.force_support_declared());
+    fl.declare_force_support(cells);
+    fl.disable_force_field();
+    EXPECT_FALSE(fl.force_support_declared());
+    fl.enable_force_field();
+    const std::vector<std::int64_t> bad = {fl.grid().cells};
+    EXPECT_THROW(fl.declare_force_support(bad), InputError);
+    EXPECT_FALSE(fl.force_support_declared());
+}
+
+TEST(LbmFluid, DeclaredForceSupportStepsBitwiseLikeDense) {
+    // Newtonian TRT, BGK and the local path: the sparse read gives the dense populations bit
+    // for bit, at either step parity, with the declaration kept over many steps.
+    for (int mode = 0; mode < 3; ++mode) {
+        auto dense = forced_box(kForced), sparse = forced_box(kForced);
+        for (auto* f : {dense.get(), sparse.get()})
+            f->set_collision(mode == 1 ? CollisionKind::bgk : CollisionKind::trt);
+        sparse->declare_force_support(padded(*sparse, kForced));
+        ASSERT_LE(sparse->force_support_blocks(), kForced.size());
+        LocalConstant pol;
+        pol.nu_value = 0.09;
+        for (int t = 0; t < 25; ++t) {
+            if (mode == 2) dense->step(pol), sparse->step(pol);
+            else dense->step(), sparse->step();
+        }
+        EXPECT_TRUE(sparse->force_support_declared());
+        ASSERT_TRUE(dense->check_health().ok);
+        EXPECT_TRUE(same_populations(*dense, *sparse)) << mode;
+    }
+}
+
+TEST(LbmFluid, DeclaredForceSupportIsWhatTheKernelReads) {
+    // A force left outside the declared support is not applied: the run equals one without
+    // it. Redeclaring clears the blocks of the previous declaration.
+    const std::vector<std::array<int, 3>> one = {kForced[2]}, other = {kForced.back()};
+    auto both = forced_box({kForced[2], kForced.back()}), ref = forced_box(other);
+    both->declare_force_support(padded(*both, one));  // both blocks carry a force: not dense
+    EXPECT_EQ(both->force_support_blocks(), 1u);
+    both->declare_force_support(padded(*both, other));  // (2's block dropped)
+    EXPECT_EQ(both->force_support_blocks(), 1u);
+    for (int t = 0; t < 10; ++t) both->step(), ref->step();
+    EXPECT_TRUE(same_populations(*both, *ref));
+    // Dense again after write access: the left-out force acts.
+    (void)both->force_field();
+    for (int t = 0; t < 3; ++t) both->step(), ref->step();
+    EXPECT_FALSE(same_populations(*both, *ref));
 }

@@ -70,7 +70,7 @@ struct ForcingTimings {
     double stencil = 0;    ///< markers, stencil weights, cell marks (old field cleared alongside)
     double predict = 0;    ///< numbering the stencil cells, pre-collision moments there
     double markers = 0;    ///< entry → slot, ρ at the markers, first sweep's marker force
-    double sweeps = 0;     ///< spreads and later sweeps, field update, per-body sums
+    double sweeps = 0;     ///< spreads and later sweeps, field update, per-body sums, support
     long long calls = 0;
 };
 
@@ -80,7 +80,11 @@ public:
     const ForcingParams& params() const { return p_; }
 
     /// Computes the IB force for the coming step and adds it to fl.force_field() (enabled if
-    /// needed). Bodies are taken at their present position and velocity.
+    /// needed; the cells it wrote the call before are cleared first). Bodies are taken at
+    /// their present position and velocity. Then declares the stencil cells as the field's
+    /// support (Fluid::declare_force_support), so the fluid step reads the field only there,
+    /// when the field is zero everywhere else: known when the support in force is the one its
+    /// last call declared, else checked by one pass over the field.
     template <class Real>
     void apply(lbm::Fluid<Real>& fl, std::span<const Body> bodies);
 
@@ -145,6 +149,8 @@ private:
     };
     std::vector<ThreadBuf> tbuf_;
     std::vector<std::int64_t> written_;  // cells written into the field last time, [0, nw_)
+    const void* declared_on_ = nullptr;  // the fluid whose support the last call declared
+    std::uint64_t declared_version_ = 0; // its force_support_version() right after
     std::vector<double> slip_part_;      // per-thread slip partial sums
     std::vector<V3> body_force_, body_torque_;
     SlipReport slip_;

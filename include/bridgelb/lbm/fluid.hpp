@@ -106,12 +106,33 @@ public:
     void set_body_force(const std::array<double, 3>& f) { body_ = f; }
     const std::array<double, 3>& body_force() const { return body_; }
     /// Per-cell force density, 3 doubles per interior cell (Fx, Fy, Fz), zero-filled when
-    /// enabled. The coupling code writes it before each step.
+    /// enabled. The coupling code writes it before each step. The kernel reads it at every
+    /// fluid cell (dense) unless a writer has declared where it is nonzero (below).
     void enable_force_field();
     void disable_force_field();
     bool has_force_field() const { return !field_.empty(); }
-    std::span<double> force_field() { return field_; }
+    /// Write access: ends a declared support (the field is dense again for the kernel). Take
+    /// the span before writing, declare after; a span kept from before a declaration must
+    /// not be written after it.
+    std::span<double> force_field() {
+        force_sparse_ = false;
+        return field_;
+    }
     std::span<const double> force_field() const { return field_; }
+    /// Opt-in sparse field: the writer promises that the field is exactly zero outside the
+    /// cells listed (padded Grid::index values, any order, repeats allowed) until the next
+    /// write access. The kernel then reads the field only in the aligned 8-cell blocks of the
+    /// padded index holding them; elsewhere the force is the body force alone, which is
+    /// bitwise what the dense read of a zero gives. Replaces the previous declaration: O(its
+    /// size + the previous one's), never O(box). Needs the field enabled.
+    void declare_force_support(std::span<const std::int64_t> padded_cells);
+    /// A declaration is in force (no write access, enable/disable since).
+    bool force_support_declared() const { return force_sparse_; }
+    /// Identifies the last declaration (unique over all fluids of the process), so a writer
+    /// can tell that the one in force is its own.
+    std::uint64_t force_support_version() const { return force_version_; }
+    /// Blocks the kernel reads the field in, while a declaration is in force (tests).
+    std::size_t force_support_blocks() const { return force_sparse_ ? force_blocks_set_.size() : 0; }
 
     // ---- geometry and boundaries --------------------------------------------------------
     void set_face(Face f, const FaceCondition& c);
@@ -238,6 +259,13 @@ private:
     std::vector<std::uint8_t> flag_;   // interior, linear
     std::int64_t fluid_count_ = 0;     // cells of flag_ that are kFluid
     std::vector<double, detail::LatticeAllocator<double>> field_;  // 3 per interior cell, or empty
+    // Declared support (declare_force_support): per aligned 8-cell block of the padded index
+    // (i >> 3), 1 where the field may be nonzero; the blocks set, so the next declaration
+    // clears only those. Consulted by the kernel only while force_sparse_.
+    std::vector<std::uint8_t> force_block_;
+    std::vector<std::int64_t> force_blocks_set_;
+    bool force_sparse_ = false;
+    std::uint64_t force_version_ = 0;
     // Local policies: ω per cell in the padded layout, updated in place (each cell reads its
     // ω of the step before and writes its new one), and the γ̇ of the last local step; null
     // until the first local step.

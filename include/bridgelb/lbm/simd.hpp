@@ -59,6 +59,29 @@ inline void stream_fence() {
 #endif
 }
 
+/// Eight (x, y, z) triples at p (24 contiguous doubles, any alignment) as three vectors:
+/// three loads and six two-source permutes instead of 24 element inserts.
+inline void load_xyz(const double* p, vec8& x, vec8& y, vec8& z) {
+    const vec8 a = load(p), b = load(p + 8), c = load(p + 16);
+#if defined(__clang__)
+    const vec8 tx = __builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0);
+    const vec8 ty = __builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0);
+    const vec8 tz = __builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0);
+    x = __builtin_shufflevector(tx, c, 0, 1, 2, 3, 4, 5, 10, 13);
+    y = __builtin_shufflevector(ty, c, 0, 1, 2, 3, 4, 8, 11, 14);
+    z = __builtin_shufflevector(tz, c, 0, 1, 2, 3, 4, 9, 12, 15);
+#else
+    // Element k of the result is element m[k] of the 16 of (first, second) argument.
+    using idx = long long __attribute__((vector_size(64)));
+    const vec8 tx = __builtin_shuffle(a, b, idx{0, 3, 6, 9, 12, 15, 0, 0});
+    const vec8 ty = __builtin_shuffle(a, b, idx{1, 4, 7, 10, 13, 0, 0, 0});
+    const vec8 tz = __builtin_shuffle(a, b, idx{2, 5, 8, 11, 14, 0, 0, 0});
+    x = __builtin_shuffle(tx, c, idx{0, 1, 2, 3, 4, 5, 10, 13});
+    y = __builtin_shuffle(ty, c, idx{0, 1, 2, 3, 4, 8, 11, 14});
+    z = __builtin_shuffle(tz, c, idx{0, 1, 2, 3, 4, 9, 12, 15});
+#endif
+}
+
 /// Number of true lanes of a comparison.
 inline int count(mask8 m) {
     int n = 0;

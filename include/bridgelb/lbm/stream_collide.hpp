@@ -180,6 +180,8 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
     const double magic = magic_;
     const double bfx = body_[0], bfy = body_[1], bfz = body_[2];
     const double* __restrict ff = field_.data();
+    // Declared support: the field is read only in the flagged 8-cell blocks (null: dense).
+    const std::uint8_t* __restrict fblk = force_sparse_ ? force_block_.data() : nullptr;
     // ω per cell in the padded Grid layout, read and rewritten in place; γ̇ streamed out.
     double* om_cell = omega_.get();
     double* __restrict gam_out = gamma_.get();
@@ -206,12 +208,17 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
 #pragma GCC unroll 19
         for (int q = 0; q < Q; ++q) f[q] = load(p + rd[q] + i);
         V Fx = bfx + V{}, Fy = bfy + V{}, Fz = bfz + V{};
+        // Outside a declared support the field is zero, and Fx = bfx + 0.0 is then what the
+        // read would give, bit for bit (also for a −0.0 body force or field entry).
         if constexpr (kField) {
-            if constexpr (kBlock) {
-                for (int j = 0; j < 8; ++j)
-                    Fx[j] += ff[3 * (l + j)], Fy[j] += ff[3 * (l + j) + 1], Fz[j] += ff[3 * (l + j) + 2];
-            } else {
-                Fx += ff[3 * l], Fy += ff[3 * l + 1], Fz += ff[3 * l + 2];
+            if (!fblk || fblk[i >> 3]) {
+                if constexpr (kBlock) {
+                    vec8 gx, gy, gz;
+                    simd::load_xyz(ff + 3 * l, gx, gy, gz);
+                    Fx += gx, Fy += gy, Fz += gz;
+                } else {
+                    Fx += ff[3 * l], Fy += ff[3 * l + 1], Fz += ff[3 * l + 2];
+                }
             }
         }
         detail::CellState<V> c;

@@ -87,13 +87,20 @@ void Fluid<Real>::set_collision(CollisionKind kind, double magic) {
 
 template <class Real>
 void Fluid<Real>::enable_force_field() {
-    if (field_.empty()) field_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
+    if (field_.empty()) {
+        field_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
+        const std::size_t blocks = std::size_t((g_.cells + 7) / 8);
+        force_block_.assign(blocks, 0), force_all_.assign(blocks, 1);
+        force_blocks_set_.clear();
+    }
     force_sparse_ = false;
 }
 template <class Real>
 void Fluid<Real>::disable_force_field() {
     field_.clear();
     field_.shrink_to_fit();
+    for (auto* v : {&force_block_, &force_all_}) v->clear(), v->shrink_to_fit();
+    force_blocks_set_.clear();
     force_sparse_ = false;
 }
 
@@ -105,7 +112,6 @@ void Fluid<Real>::declare_force_support(std::span<const std::int64_t> padded_cel
         if (i < 0 || i >= C)
             throw InputError("declare_force_support: padded index " + std::to_string(i) +
                              " outside the lattice [0, " + std::to_string(C) + ")");
-    if (force_block_.empty()) force_block_.assign(std::size_t((C + 7) / 8), 0);  // once
     for (const std::int64_t b : force_blocks_set_) force_block_[std::size_t(b)] = 0;
     force_blocks_set_.clear();
     for (const std::int64_t i : padded_cells) {

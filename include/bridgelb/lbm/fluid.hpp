@@ -18,6 +18,7 @@
 //   fl.initialise(1.0, {0, 0, 0});                   // or initialise(fn) per cell
 //   for (...) {
 //       // coupling: fl.enable_force_field(); auto F = fl.force_field();  (3 per cell)
+//       //   and, optionally, fl.declare_force_support(cells) where F is nonzero
 //       fl.step();                                   // Newtonian, or fl.step(policy) for a
 //                                                    // local-viscosity policy (viscosity.hpp)
 //       if (auto h = fl.check_health(); !h.ok) throw RunError(...h.cell, h.value, h.what)
@@ -261,8 +262,9 @@ private:
     std::vector<double, detail::LatticeAllocator<double>> field_;  // 3 per interior cell, or empty
     // Declared support (declare_force_support): per aligned 8-cell block of the padded index
     // (i >> 3), 1 where the field may be nonzero; the blocks set, so the next declaration
-    // clears only those. Consulted by the kernel only while force_sparse_.
-    std::vector<std::uint8_t> force_block_;
+    // clears only those. The kernel reads force_block_ while force_sparse_, else force_all_.
+    // Both are allocated with the field.
+    std::vector<std::uint8_t> force_block_, force_all_;  // (force_all_: all 1, the dense mode)
     std::vector<std::int64_t> force_blocks_set_;
     bool force_sparse_ = false;
     std::uint64_t force_version_ = 0;

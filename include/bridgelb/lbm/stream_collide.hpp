@@ -180,8 +180,8 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
     const double magic = magic_;
     const double bfx = body_[0], bfy = body_[1], bfz = body_[2];
     const double* __restrict ff = field_.data();
-    // Declared support: the field is read only in the flagged 8-cell blocks (null: dense).
-    const std::uint8_t* __restrict fblk = force_sparse_ ? force_block_.data() : nullptr;
+    // Per 8-cell block: read the field (1) or not (0); all ones unless a support is declared.
+    const std::uint8_t* __restrict fblk = force_sparse_ ? force_block_.data() : force_all_.data();
     // ω per cell in the padded Grid layout, read and rewritten in place; γ̇ streamed out.
     double* om_cell = omega_.get();
     double* __restrict gam_out = gamma_.get();
@@ -208,10 +208,12 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
 #pragma GCC unroll 19
         for (int q = 0; q < Q; ++q) f[q] = load(p + rd[q] + i);
         V Fx = bfx + V{}, Fy = bfy + V{}, Fz = bfz + V{};
-        // Outside a declared support the field is zero, and Fx = bfx + 0.0 is then what the
-        // read would give, bit for bit (also for a −0.0 body force or field entry).
+        // Outside a declared support the field is zero and is not read: Fx = bfx + 0.0 is what
+        // adding the zero would give, bit for bit (+0.0 and −0.0 alike). The same arithmetic
+        // follows either way (a separate no-field path would let the compiler hoist and fuse
+        // differently, so not bitwise). The branch is mispredicted only at the support's edges.
         if constexpr (kField) {
-            if (!fblk || fblk[i >> 3]) {
+            if (fblk[i >> 3]) {
                 if constexpr (kBlock) {
                     vec8 gx, gy, gz;
                     simd::load_xyz(ff + 3 * l, gx, gy, gz);

@@ -108,15 +108,18 @@ template <class Real>
 void Fluid<Real>::declare_force_support(std::span<const std::int64_t> padded_cells) {
     if (field_.empty()) throw InputError("declare_force_support: the force field is not enabled");
     const std::int64_t C = g_.cells;
-    for (const std::int64_t i : padded_cells)
+    for (const std::int64_t b : force_blocks_set_) force_block_[std::size_t(b)] = 0;
+    force_blocks_set_.clear();
+    force_sparse_ = false;  // until the list has been taken whole
+    std::int64_t last = -1;  // sorted lists (the IB forcing's) repeat a block back to back
+    for (const std::int64_t i : padded_cells) {
         if (i < 0 || i >= C)
             throw InputError("declare_force_support: padded index " + std::to_string(i) +
                              " outside the lattice [0, " + std::to_string(C) + ")");
-    for (const std::int64_t b : force_blocks_set_) force_block_[std::size_t(b)] = 0;
-    force_blocks_set_.clear();
-    for (const std::int64_t i : padded_cells) {
-        std::uint8_t& f = force_block_[std::size_t(i >> 3)];
-        if (!f) f = 1, force_blocks_set_.push_back(i >> 3);
+        if ((i >> 3) == last) continue;
+        last = i >> 3;
+        std::uint8_t& f = force_block_[std::size_t(last)];
+        if (!f) f = 1, force_blocks_set_.push_back(last);
     }
     force_sparse_ = true;
     // Unique over all fluids, so a writer's remembered version cannot match another fluid's.

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <numeric>
 #include <optional>
 
@@ -562,6 +563,21 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         return fmt::format(" Immersed-boundary forcing gain {:.3g} at {} (the sweeps amplify the slip above 2).",
                            gv, who);
     };
+    // A light resolved grain against a wall: the known failure of the enclosed-fluid term
+    // (docs/study.md §1, quickstart seed 2), which more virtual mass does not cure.
+    auto light_grain_at_wall_note = [&](std::size_t i) {
+        const auto& P = dem.particles();
+        const double vol = 4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i];
+        const double ratio = P.m[i] / (vol * rho_f);
+        if (mode != "resolved" || !c.flag("coupling.internal_momentum") || !(ratio < 1) ||
+            !(wall_sdf(p, P.x[i]) > -(P.r[i] + conv.dx())))
+            return std::string();
+        return fmt::format(" The grain is lighter than the mud (rho_p/rho_f = {:.2f}) and within a cell of a wall, where "
+                           "the enclosed-fluid term (coupling.internal_momentum) can drive such a grain unstable "
+                           "whatever the virtual mass (docs/study.md section 1); coupling.internal_momentum = false "
+                           "avoided it in the case measured.",
+                           ratio);
+    };
     // A velocity face imposes the flow: the loss rate cannot fall when the fracture plugs.
     std::string velocity_face;
     for (int f = 0; f < 6; ++f)
@@ -631,9 +647,10 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
                     "grain {} (d = {} mm) diverged at step {} (t = {:.6g} s): it moves at {:.3g} m/s, more than half a cell "
                     "per fluid step, at x = ({}, {}, {}) mm with {} contacts. Likely cause: a contact too stiff for {} DEM "
                     "substeps (raise coupling.substeps, lower the Young's modulus or the cohesion), or an unstable light "
-                    "grain (raise coupling.virtual_mass).{} Files written so far remain in {}",
+                    "grain (raise coupling.virtual_mass).{}{} Files written so far remain in {}",
                     P.id[i], mm(2 * P.r[i]), st.step, st.time, P.v[i].norm(), mm(P.x[i].x()), mm(P.x[i].y()),
-                    mm(P.x[i].z()), P.coordination[i], p.substeps, gain_note(), opt.out_dir));
+                    mm(P.x[i].z()), P.coordination[i], p.substeps, gain_note(), light_grain_at_wall_note(i),
+                    opt.out_dir));
             }
             if (cv != 0) st.dv_prev[P.id[i]] = {P.v[i] - v0[i], P.w[i] - w0[i]};
         }

@@ -18,6 +18,12 @@ def read(path):
     return np.genfromtxt(path, delimiter=",", names=True)
 
 
+def save(fig, out, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=120)
+    plt.close(fig)
+
+
 def main(src, out):
     os.makedirs(out, exist_ok=True)
     p = os.path.join(src, "ibm-sphere-array-drag.csv")
@@ -32,8 +38,7 @@ def main(src, out):
         ax.set_xlabel("solid fraction c")
         ax.set_ylabel("K = F / (6π μ a U)")
         ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-sphere-array-drag.png"), dpi=120)
+        save(fig, out, "ibm-sphere-array-drag.png")
     p = os.path.join(src, "ibm-marker-slip.csv")
     if os.path.exists(p):
         d = read(p)
@@ -42,8 +47,7 @@ def main(src, out):
         ax.set_xlabel("forcing sweeps N_s")
         ax.set_ylabel("rms marker slip / U")
         ax.set_xticks(d["sweeps"])
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-marker-slip.png"), dpi=120)
+        save(fig, out, "ibm-marker-slip.png")
     p = os.path.join(src, "ibm-momentum-balance.csv")
     if os.path.exists(p):
         d = read(p)
@@ -53,8 +57,7 @@ def main(src, out):
         ax.set_xlabel("step")
         ax.set_ylabel("|P(t) − P(0)| / |P(0)|")
         ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-momentum-balance.png"), dpi=120)
+        save(fig, out, "ibm-momentum-balance.png")
 
     p = os.path.join(src, "ibm-settling-sphere.csv")
     if os.path.exists(p):
@@ -75,8 +78,7 @@ def main(src, out):
         a2.plot(d["t_s"], 1e3 * d["height_m"], "-")
         a2.set_xlabel("t (s)")
         a2.set_ylabel("centre height above bottom (mm)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-settling-sphere.png"), dpi=120)
+        save(fig, out, "ibm-settling-sphere.png")
 
     p = os.path.join(src, "ibm-sphere-array-retraction.csv")
     if os.path.exists(p):
@@ -90,8 +92,7 @@ def main(src, out):
         ax.set_xlabel("retraction r_d (dx)")
         ax.set_ylabel("K/K_ZH − 1 (%), c = 0.125, d ≈ 16")
         ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-sphere-array-retraction.png"), dpi=120)
+        save(fig, out, "ibm-sphere-array-retraction.png")
 
     allq = sorted(glob.glob(os.path.join(src, "ibm-sphere-drag-re*.csv")))
     drag = [(q, read(q)) for q in allq if "-d" not in os.path.basename(q)[len("ibm-sphere-drag-re"):]]
@@ -122,8 +123,7 @@ def main(src, out):
         a2.set_xlabel("Re")
         a2.set_ylabel("C_d")
         a2.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-sphere-drag.png"), dpi=120)
+        save(fig, out, "ibm-sphere-drag.png")
 
     p = os.path.join(src, "ibm-light-sphere.csv")
     if os.path.exists(p):
@@ -139,8 +139,7 @@ def main(src, out):
         ax.set_xlabel("distance travelled / d")
         ax.set_ylabel("u / u_∞ (Clift)")
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-light-sphere.png"), dpi=120)
+        save(fig, out, "ibm-light-sphere.png")
 
     p = os.path.join(src, "ibm-density-ratio-stability.csv")
     if os.path.exists(p):
@@ -154,8 +153,7 @@ def main(src, out):
         ax.set_ylabel("speed / u_Clift,∞")
         ax.set_title("default virtual mass, d = 8 dx, τ = 0.56, box 4d × 4d × 8d", fontsize=8)
         ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-density-ratio-stability.png"), dpi=120)
+        save(fig, out, "ibm-density-ratio-stability.png")
 
     p = os.path.join(src, "ibm-lubrication.csv")
     if os.path.exists(p):
@@ -176,8 +174,7 @@ def main(src, out):
         axes[0].set_ylabel("F / F_law − 1 (%)")
         axes[1].legend(fontsize=6, ncol=2)
         fig.suptitle("F_law = 6πμav [a/2h + (9/20) ln(a/h) + C]; grey: the ±10 % gate", fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-lubrication.png"), dpi=120)
+        save(fig, out, "ibm-lubrication.png")
 
     p = os.path.join(src, "ibm-powerlaw-sphere-drag.csv")
     if os.path.exists(p):
@@ -189,8 +186,7 @@ def main(src, out):
         ax.set_xlabel("power-law index n")
         ax.set_ylabel("X(n)")
         ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "ibm-powerlaw-sphere-drag.png"), dpi=120)
+        save(fig, out, "ibm-powerlaw-sphere-drag.png")
 
 
 if __name__ == "__main__":

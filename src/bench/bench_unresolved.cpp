@@ -16,7 +16,7 @@
 #include "bridgelb/lbm/d3q19.hpp"
 #include "bridgelb/units/converter.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 
 namespace {
 using namespace bridgelb;
@@ -32,9 +32,14 @@ int bench_unresolved(const bench::Options& o) {
     ci.dx = dx, ci.density = rho_f, ci.viscosity = 0.05, ci.velocity = 0.05, ci.length = d;
     ci.target_tau = 0.8;
     units::Converter conv(ci);
-    unresolved::PorousFluid fl(n, n, n);
+    lbm::Fluid<> fl(n, n, n);
     fl.set_viscosity(conv.lattice_viscosity());
-    fl.set_periodic(2, false);  // a closed bottom and top, periodic sides
+    // a closed bottom and top, periodic sides
+    fl.set_face(lbm::z_lo, lbm::FaceCondition::wall()), fl.set_face(lbm::z_hi, lbm::FaceCondition::wall());
+    // The same box without the porous formulation: the plain fluid step it is compared with.
+    lbm::Fluid<> plain(n, n, n);
+    plain.set_viscosity(conv.lattice_viscosity());
+    plain.set_face(lbm::z_lo, lbm::FaceCondition::wall()), plain.set_face(lbm::z_hi, lbm::FaceCondition::wall());
     dem::Params prm;
     dem::System sys(prm);
     dem::Species sp;
@@ -92,7 +97,16 @@ int bench_unresolved(const bench::Options& o) {
         }
     };
     run(false);  // warm-up (neighbour list, link tables)
-    for (int k = 0; k < steps; ++k) run(true);
+    plain.initialise(1.0, {0, 0, 0});
+    plain.step();
+    double t_plain = 0;
+    for (int k = 0; k < steps; ++k) {  // interleaved, so both see the same machine
+        run(true);
+        auto t0 = clk::now();
+        plain.step();
+        t_plain += std::chrono::duration<double>(clk::now() - t0).count();
+    }
+    const double porous_ratio = t_fl / t_plain;
     const double cells = double(n) * n * n;
     const double per_step = (t_cpl + t_fl + t_dem) / steps;
     const double mlups = cells * steps / t_fl / 1e6;
@@ -104,7 +118,8 @@ int bench_unresolved(const bench::Options& o) {
                          {"threads", threads}, {"steps", steps}, {"dem_substeps", nsub},
                          {"step_s", per_step}, {"fluid_s", t_fl / steps}, {"coupling_s", t_cpl / steps},
                          {"dem_s", t_dem / steps}, {"fluid_mlups", mlups}, {"roofline_gbps", bw / 1e9},
-                         {"fluid_roofline_ratio", mlups * 1e6 * bytes / bw}, {"pair_contacts", sys.pair_contacts()}};
+                         {"fluid_roofline_ratio", mlups * 1e6 * bytes / bw}, {"pair_contacts", sys.pair_contacts()},
+                         {"plain_fluid_s", t_plain / steps}, {"porous_over_plain", porous_ratio}};
         std::cout << j.dump() << std::endl;
     } else {
         std::printf("unresolved %d^3 cells, %zu grains, %d threads, %d steps (%d DEM substeps each): %.1f ms/step = "
@@ -112,6 +127,8 @@ int bench_unresolved(const bench::Options& o) {
                     "and in-place update %.2f GB/s)\n",
                     n, N, threads, steps, nsub, 1e3 * per_step, 1e3 * t_fl / steps, 1e3 * t_cpl / steps,
                     1e3 * t_dem / steps, mlups, mlups * 1e6 * bytes / bw, bw / 1e9);
+        std::printf("porous fluid step %.2f ms against the plain fluid step of the same box %.2f ms: ratio %.3f\n",
+                    1e3 * t_fl / steps, 1e3 * t_plain / steps, porous_ratio);
     }
     return 0;
 }

@@ -119,6 +119,13 @@ void save_fluid(h5::Location& g, const lbm::Fluid<Real>& fl) {
     // The per-cell force of a coupling enters the half-force-corrected velocity that the next
     // step's forcing interpolates, so it is state too (empty when disabled).
     g.write("force_field", fl.force_field());
+    // Porous formulation (unresolved mode): ε and K of the last step and the U it produced,
+    // which the face sweeps and the coupling read before the next step writes them anew.
+    if (fl.porous()) {
+        g.write("void_fraction", fl.void_fraction());
+        g.write("drag_coefficient", fl.drag_coefficient());
+        g.write("porous_velocity", fl.porous_velocity());
+    }
 }
 
 template <class Real>
@@ -168,6 +175,15 @@ void load_fluid(const h5::Location& g, lbm::Fluid<Real>& fl) {
             std::copy(force.begin(), force.end(), fl.force_field().begin());
         }
     }
+    if (g.has("void_fraction") != fl.porous())
+        throw InputError(fmt::format(
+            "{}: the checkpoint's fluid is {} but this case's is {}: it was written by a run of "
+            "another simulation.mode; restart with the case that wrote it, or start afresh without --restart",
+            g.file_name(), g.has("void_fraction") ? "volume-averaged (unresolved)" : "plain",
+            fl.porous() ? "volume-averaged (unresolved)" : "plain"));
+    if (fl.porous())
+        fl.restore_porous(g.read<double>("void_fraction"), g.read<double>("drag_coefficient"),
+                          g.read<double>("porous_velocity"));
     fl.set_steps_taken(one_int(g, "steps_taken"));
 }
 

@@ -105,6 +105,52 @@ void Fluid<Real>::disable_force_field() {
 }
 
 template <class Real>
+void Fluid<Real>::enable_porous() {
+    const std::size_t n = std::size_t(g_.interior_cells());
+    enable_force_field();
+    if (eps_.empty()) {
+        eps_.assign(n, 1.0);
+        drag_K_.assign(n, 0.0);
+        porous_u_.assign(3 * n, 0.0);
+        // U of the state the lattice holds now (ε = 1, K = 0: the plain fluid's velocity).
+        for (int z = 0; z < g_.nz; ++z)
+            for (int y = 0; y < g_.ny; ++y)
+                for (int x = 0; x < g_.nx; ++x) {
+                    const std::int64_t l = g_.linear(x, y, z);
+                    double r, u[3] = {0, 0, 0};
+                    if (flag_[l] == kFluid) {
+                        r = 0;
+                        double j[3] = {0, 0, 0};
+                        for (int q = 0; q < Q; ++q) {
+                            const double f = double(pop_[slot(q, g_.index(x, y, z))]);
+                            r += f, j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+                        }
+                        for (int a = 0; a < 3; ++a) u[a] = (j[a] - 0.5 * force_at(l, a)) / r;
+                    }
+                    for (int a = 0; a < 3; ++a) porous_u_[3 * l + a] = u[a];
+                }
+    }
+}
+
+template <class Real>
+void Fluid<Real>::disable_porous() {
+    for (auto* v : {&eps_, &drag_K_, &porous_u_}) v->clear(), v->shrink_to_fit();
+}
+
+template <class Real>
+void Fluid<Real>::restore_porous(std::span<const double> eps, std::span<const double> K, std::span<const double> U) {
+    const std::size_t n = std::size_t(g_.interior_cells());
+    if (eps.size() != n || K.size() != n || U.size() != 3 * n)
+        throw InputError("restore_porous: expected " + std::to_string(n) + " void fractions and drag coefficients and " +
+                         std::to_string(3 * n) + " velocities, got " + std::to_string(eps.size()) + ", " +
+                         std::to_string(K.size()) + ", " + std::to_string(U.size()));
+    enable_porous();
+    std::copy(eps.begin(), eps.end(), eps_.begin());
+    std::copy(K.begin(), K.end(), drag_K_.begin());
+    std::copy(U.begin(), U.end(), porous_u_.begin());
+}
+
+template <class Real>
 void Fluid<Real>::declare_force_support(std::span<const std::int64_t> padded_cells) {
     if (field_.empty()) throw InputError("declare_force_support: the force field is not enabled");
     const std::int64_t C = g_.cells;
@@ -168,6 +214,12 @@ inline double feq(int q, double rho, const double u[3]) {
     const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
     return w[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
 }
+// The porous equilibrium of Guo & Zhao (2002), their Eq. 13: U superficial, ε the void fraction.
+inline double feq_porous(int q, double rho, const double U[3], double eps) {
+    const double cu = cx[q] * U[0] + cy[q] * U[1] + cz[q] * U[2];
+    const double usq = U[0] * U[0] + U[1] * U[1] + U[2] * U[2];
+    return w[q] * rho * (1.0 + 3.0 * cu + (4.5 * cu * cu - 1.5 * usq) / eps);
+}
 }  // namespace
 
 template <class Real>
@@ -190,7 +242,12 @@ void Fluid<Real>::initialise(
                 const std::int64_t l = g_.linear(x, y, z), i = g_.index(x, y, z);
                 double v[3];
                 for (int a = 0; a < 3; ++a) v[a] = u[a] + 0.5 * force_at(l, a) / rho;
-                for (int q = 0; q < Q; ++q) pop_[slot(q, i)] = Real(feq(q, rho, v));
+                if (porous()) {
+                    for (int q = 0; q < Q; ++q) pop_[slot(q, i)] = Real(feq_porous(q, rho, v, eps_[l]));
+                    for (int a = 0; a < 3; ++a) porous_u_[3 * l + a] = u[a];
+                } else {
+                    for (int q = 0; q < Q; ++q) pop_[slot(q, i)] = Real(feq(q, rho, v));
+                }
             }
     if (omega_) reset_local_viscosity(nu_);
     shear_rate_valid_ = false;
@@ -430,6 +487,15 @@ void Fluid<Real>::apply_boundaries() {
             } else {
                 rho_g = fc.rho;
             }
+            if (porous()) {  // the porous equilibrium at the face cell's ε; U superficial
+                const double e = eps_[lin];
+                for (int k2 = 0; k2 < n_in; ++k2) {
+                    const int q = in_q[k2];
+                    s[slot(q, c.ghost)] = Real(feq_porous(q, rho_g, u_g, e) + double(s[slot(q, c.inner)]) -
+                                               feq_porous(q, rho_b, u_b, e));
+                }
+                continue;
+            }
             for (int k2 = 0; k2 < n_in; ++k2) {
                 const int q = in_q[k2];
                 s[slot(q, c.ghost)] = Real(feq(q, rho_g, u_g) + double(s[slot(q, c.inner)]) - feq(q, rho_b, u_b));
@@ -470,8 +536,44 @@ void Fluid<Real>::moments(std::int64_t idx, std::int64_t lin, double& rho, doubl
         j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
     }
     rho = r;
+    if (!porous_u_.empty()) {  // porous: the U the collision used (its force holds −K U/ε)
+        for (int a = 0; a < 3; ++a) u[a] = porous_u_[3 * lin + a];
+        return;
+    }
     // Post-collision momentum is ρu + F/2 (Guo forcing), so u = (Σ c f* − F/2)/ρ.
     for (int a = 0; a < 3; ++a) u[a] = (j[a] - 0.5 * force_at(lin, a)) / r;
+}
+
+template <class Real>
+double Fluid<Real>::density_at(std::int64_t lin) const {
+    const int x = int(lin % g_.nx), y = int((lin / g_.nx) % g_.ny), z = int(lin / (std::int64_t(g_.nx) * g_.ny));
+    const std::int64_t i = g_.index(x, y, z);
+    double r = 0;
+    for (int q = 0; q < Q; ++q) r += double(pop_[slot(q, i)]);
+    return r;
+}
+
+template <class Real>
+double Fluid<Real>::viscosity_at(std::int64_t lin) const {
+    if (!omega_) return nu_;
+    const int x = int(lin % g_.nx), y = int((lin / g_.nx) % g_.ny), z = int(lin / (std::int64_t(g_.nx) * g_.ny));
+    return nu_from_omega(omega_[g_.index(x, y, z)]);
+}
+
+template <class Real>
+std::array<double, 3> Fluid<Real>::population_momentum() const {
+    double px = 0, py = 0, pz = 0;
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                if (flag_[g_.linear(x, y, z)] != kFluid) continue;
+                const std::int64_t i = g_.index(x, y, z);
+                for (int q = 0; q < Q; ++q) {
+                    const double f = double(pop_[slot(q, i)]);
+                    px += cx[q] * f, py += cy[q] * f, pz += cz[q] * f;
+                }
+            }
+    return {px, py, pz};
 }
 
 template <class Real>

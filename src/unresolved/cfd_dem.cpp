@@ -4,7 +4,7 @@
 
 namespace bridgelb::unresolved {
 
-CfdDem::CfdDem(PorousFluid& fluid, dem::System& dem, const units::Converter& conv, CouplingOptions opt,
+CfdDem::CfdDem(lbm::Fluid<double>& fluid, dem::System& dem, const units::Converter& conv, CouplingOptions opt,
                const Vec3& origin, int dem_substeps)
     : fl_(fluid), dem_(dem), conv_(conv), cpl_(opt), origin_(origin), nsub_(std::max(1, dem_substeps)) {
     set_mean_pressure_gradient(Vec3::Zero());
@@ -13,13 +13,13 @@ CfdDem::CfdDem(PorousFluid& fluid, dem::System& dem, const units::Converter& con
 void CfdDem::set_mean_pressure_gradient(const Vec3& g) {
     gradp_ = g;
     const Vec3 grav = dem_.params().gravity;
-    std::array<double, 3> b{}, be{};
+    std::array<double, 3> b{};
     for (int a = 0; a < 3; ++a) {
         b[a] = -conv_.to_lattice_force_density(g[a]);
-        be[a] = conv_.to_lattice_acceleration(grav[a]);  // ρ_lat = 1
+        force_eps_[a] = conv_.to_lattice_acceleration(grav[a]);  // ρ_lat = 1
     }
     fl_.set_body_force(b);
-    fl_.set_body_force_eps(be);
+    fl_.enable_porous();
 }
 
 void CfdDem::step() {
@@ -50,7 +50,7 @@ void CfdDem::step() {
     GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_};
     Vec3 gpl;
     for (int a = 0; a < 3; ++a) gpl[a] = conv_.to_lattice_force_density(gradp_[a]);
-    cpl_.before_fluid(fl_, gv, gpl);
+    cpl_.before_fluid(fl_, gv, gpl, force_eps_);
     fl_.step();
     cpl_.after_fluid(fl_, flat_);
     for (std::size_t i = 0; i < n; ++i) {
@@ -66,9 +66,10 @@ void CfdDem::step() {
 void CfdDem::wrap_periodic() {
     auto& p = dem_.particles();
     const int nn[3] = {fl_.nx(), fl_.ny(), fl_.nz()};
+    const auto per = periodic_axes(fl_);
     for (auto& x : p.x)
         for (int a = 0; a < 3; ++a) {
-            if (!fl_.periodic()[a]) continue;
+            if (!per[a]) continue;
             const double L = nn[a] * conv_.dx();
             double r = x[a] - origin_[a];
             r -= L * std::floor(r / L);

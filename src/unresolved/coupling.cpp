@@ -53,10 +53,19 @@ struct Stencil {
 };
 }  // namespace
 
-void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& grad_p_mean) {
+std::array<bool, 3> periodic_axes(const lbm::Fluid<double>& fl) {
+    std::array<bool, 3> per{};
+    for (int a = 0; a < 3; ++a) per[a] = fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic;
+    return per;
+}
+
+void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const Vec3& grad_p_mean,
+                            const Vec3& force_eps) {
+    if (!fl.porous()) fl.enable_porous();
     const std::size_t N = g.x.size();
-    const std::int64_t C = fl.cells();
-    KernelDomain dom{fl.nx(), fl.ny(), fl.nz(), fl.periodic(), fl.solid()};
+    const std::int64_t C = fl.grid().interior_cells();
+    const auto per = periodic_axes(fl);
+    KernelDomain dom{fl.nx(), fl.ny(), fl.nz(), per, fl.flags()};
     // 1. weights: each grain's into its own slot (in parallel), then packed in grain order
     const int span_cells = int(std::ceil(o_.kernel_width)) + 2;
     const std::int64_t cap = std::int64_t(span_cells) * span_cells * span_cells;
@@ -100,7 +109,7 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
         slab_of_.resize(N);
         for (std::size_t i = 0; i < N; ++i) {
             double z = g.x[i][2];
-            if (fl.periodic()[2]) z -= nz * std::floor(z / nz);
+            if (per[2]) z -= nz * std::floor(z / nz);
             const int sl = nslab >= 2 ? std::clamp(int(z / (double(nz) / nslab)), 0, nslab - 1) : 0;
             slab_of_[i] = sl, ++slab_start_[sl + 1];
         }
@@ -127,20 +136,19 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
         const double vp = std::numbers::pi / 6.0 * g.d[i] * g.d[i] * g.d[i];
         for (auto k = start_[i]; k < start_[i + 1]; ++k) solid_frac_[w_[k].cell] += vp * w_[k].w;
     });
-    auto& eps = fl.eps();
+    auto eps = fl.void_fraction();
 #pragma omp parallel for schedule(static)
     for (std::int64_t c = 0; c < C; ++c) eps[c] = std::clamp(1.0 - solid_frac_[c], o_.eps_min, o_.eps_max);
 
     // 2. fields of the last fluid step, ∇ρ and ∇²U, at the cells under a kernel only (marked
     //    first, then computed once each in a streaming pass; unmarked entries are never read)
-    const auto& rho = fl.density();
-    const auto& U = fl.velocity();
+    const auto U = fl.porous_velocity();
     std::array<bool, 6> open{};
     for (int f = 0; f < 6; ++f) {
         const auto t = fl.face(lbm::Face(f)).type;
         open[f] = t == lbm::FaceType::velocity || t == lbm::FaceType::pressure;
     }
-    const Stencil st{{fl.nx(), fl.ny(), fl.nz()}, fl.periodic(), open, fl.solid()};
+    const Stencil st{{fl.nx(), fl.ny(), fl.nz()}, per, open, fl.flags()};
     const bool need_p = o_.pressure_force, need_v = o_.viscous_force;
     touched_.assign(std::size_t(C), 0);
     for (const auto& wk : w_) touched_[wk.cell] = 1;
@@ -156,9 +164,10 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
                     for (int a = 0; a < 3; ++a) {
                         const auto p = st.nb(x, y, z, a, +1), m = st.nb(x, y, z, a, -1);
                         if (need_p) {
-                            if (p >= 0 && m >= 0) gr[a] = 0.5 * (rho[p] - rho[m]);
-                            else if (p >= 0) gr[a] = rho[p] - rho[l];
-                            else if (m >= 0) gr[a] = rho[l] - rho[m];
+                            auto rho = [&](std::int64_t k) { return fl.density_at(k); };
+                            if (p >= 0 && m >= 0) gr[a] = 0.5 * (rho(p) - rho(m));
+                            else if (p >= 0) gr[a] = rho(p) - rho(l);
+                            else if (m >= 0) gr[a] = rho(l) - rho(m);
                         }
                         if (need_v)
                             for (int b = 0; b < 3; ++b) {
@@ -189,7 +198,7 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
             const auto c = w_[k].cell;
             const double wt = w_[k].w;
             e += wt * eps[c];
-            nu += wt * fl.nu_at(c);
+            nu += wt * fl.viscosity_at(c);
             for (int a = 0; a < 3; ++a) {
                 u[a] += wt * U[3 * c + a] / eps[c];
                 gp[a] += wt * gradrho_[3 * c + a];
@@ -217,9 +226,10 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
         }
     }
     // 5. spread
-    auto& K = fl.drag_K();
-    auto& M = fl.drag_M();
-    auto& Fe = fl.force();
+    auto K = fl.drag_coefficient();
+    M_.resize(3 * std::size_t(C)), Fe_.resize(3 * std::size_t(C));
+    auto& M = M_;
+    auto& Fe = Fe_;
 #pragma omp parallel for schedule(static)
     for (std::int64_t c = 0; c < C; ++c) {
         K[c] = 0;
@@ -236,12 +246,18 @@ void Coupling::before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& gr
             }
         }
     });
+    // The fluid's per-cell force: the explicit exchange, the drag's known part M (its −K U/ε
+    // is implicit in the kernel) and the force density that scales with ε (ρ_f ε g).
+    auto F = fl.force_field();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t c = 0; c < C; ++c)
+        for (int a = 0; a < 3; ++a) F[3 * c + a] = Fe[3 * c + a] + M[3 * c + a] + eps[c] * force_eps[a];
 }
 
-void Coupling::after_fluid(const PorousFluid& fl, std::span<Vec3> force) {
+void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) {
     const std::size_t N = force.size();
-    const auto& U = fl.velocity();
-    const auto& eps = fl.eps();
+    const auto U = fl.porous_velocity();
+    const auto eps = fl.void_fraction();
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
         Vec3 u = Vec3::Zero();
@@ -255,10 +271,10 @@ void Coupling::after_fluid(const PorousFluid& fl, std::span<Vec3> force) {
     }
     // Bookkeeping: the coupling part of the force the fluid received, Σ_c (Fe + M − K U/ε).
     Vec3 fx = Vec3::Zero(), gx = Vec3::Zero();
-    const auto& K = fl.drag_K();
-    const auto& M = fl.drag_M();
-    const auto& Fe = fl.force();
-    for (std::int64_t c = 0; c < fl.cells(); ++c) {
+    const auto K = fl.drag_coefficient();
+    const auto& M = M_;
+    const auto& Fe = Fe_;
+    for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) {
         if (K[c] == 0 && Fe[3 * c] == 0 && Fe[3 * c + 1] == 0 && Fe[3 * c + 2] == 0) continue;
         for (int a = 0; a < 3; ++a) fx[a] += Fe[3 * c + a] + M[3 * c + a] - K[c] * U[3 * c + a] / eps[c];
     }

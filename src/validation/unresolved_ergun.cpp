@@ -16,7 +16,7 @@
 
 #include "bridgelb/units/converter.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
 
 namespace {
@@ -61,7 +61,7 @@ validation::Result run_law(const std::string& name, unresolved::DragLaw law) {
     double worst = 0;
     nlohmann::json rows = nlohmann::json::array();
     for (double Ut : Us) {
-        unresolved::PorousFluid fl(nx, ny, nz);
+        lbm::Fluid<> fl(nx, ny, nz);
         fl.set_viscosity(conv.lattice_viscosity());
         unresolved::Coupling cpl(o);
         const double G = ergun_dp(Ut, kEps, kL) / kL;  // Pa/m, a guess; U is what it gives
@@ -76,14 +76,14 @@ validation::Result run_law(const std::string& name, unresolved::DragLaw law) {
             cpl.after_fluid(fl, f);
             if (s % 50 == 49) {
                 double sum = 0;
-                for (std::int64_t c = 0; c < fl.cells(); ++c) sum += fl.velocity()[3 * c + 2];
-                U = conv.to_si_velocity(sum / double(fl.cells()));
+                for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) sum += fl.porous_velocity()[3 * c + 2];
+                U = conv.to_si_velocity(sum / double(fl.grid().interior_cells()));
                 if (std::abs(U - Uprev) < 1e-7 * std::abs(U)) break;
                 Uprev = U;
             }
         }
         double emin = 1, emax = 0;
-        for (double e : fl.eps()) emin = std::min(emin, e), emax = std::max(emax, e);
+        for (double e : fl.void_fraction()) emin = std::min(emin, e), emax = std::max(emax, e);
         const double dp = G * kL, dpe = ergun_dp(U, kEps, kL);
         const double err = std::abs(dp - dpe) / dpe;
         worst = std::max(worst, err);

@@ -59,9 +59,9 @@ validation::Result run() {
     ci.target_tau = 0.55;
     units::Converter conv(ci);
 
-    unresolved::PorousFluid fl(nx, ny, nz);
+    lbm::Fluid<> fl(nx, ny, nz);
     fl.set_viscosity(conv.lattice_viscosity());
-    fl.set_periodic(0, false), fl.set_periodic(1, false);
+    for (auto f : {lbm::x_lo, lbm::x_hi, lbm::y_lo, lbm::y_hi}) fl.set_face(f, lbm::FaceCondition::wall());
     fl.set_face(lbm::z_lo, lbm::FaceCondition::velocity({0, 0, 0}));
     fl.set_face(lbm::z_hi, lbm::FaceCondition::pressure(1.0));
 
@@ -102,9 +102,17 @@ validation::Result run() {
         series << "t_s,U_m_s,dP_Pa\n";
     }
     const int z_top = nz - 2;
+    auto mean_density = [&](int z) {  // over the fluid cells of the plane
+        double sum = 0;
+        int cells = 0;
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x)
+                if (fl.is_fluid(x, y, z)) sum += fl.density(x, y, z), ++cells;
+        return sum / std::max(cells, 1);
+    };
     auto pressure_drop = [&] {
-        return conv.lattice_density_to_pressure(fl.mean_density(2, plenum - 1)) -
-               conv.lattice_density_to_pressure(fl.mean_density(2, z_top));
+        return conv.lattice_density_to_pressure(mean_density(plenum - 1)) -
+               conv.lattice_density_to_pressure(mean_density(z_top));
     };
     auto bed = [&](double& eps, double& height) {
         // bed surface: the height below which 99% of the grains lie; ε over that height

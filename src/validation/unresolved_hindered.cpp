@@ -21,7 +21,7 @@
 
 #include "bridgelb/units/converter.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/unresolved/settling.hpp"
 #include "bridgelb/validation/registry.hpp"
 
@@ -51,7 +51,7 @@ Point settle(double d, double eps, std::ofstream* csv) {
     ci.dx = dx, ci.density = rho_f, ci.viscosity = mu, ci.velocity = ut, ci.length = d;
     ci.target_lattice_velocity = 0.02;
     units::Converter conv(ci);
-    unresolved::PorousFluid fl(n, n, n);
+    lbm::Fluid<> fl(n, n, n);
     fl.set_viscosity(conv.lattice_viscosity());
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> jit(-0.1, 0.1);
@@ -67,11 +67,10 @@ Point settle(double d, double eps, std::ofstream* csv) {
     other.assign(N, Vec3(0, 0, ml * gl));
     std::vector<double> dd(N, dl), mm(N, ml);
     // mixture hydrostatics: ∇P̄ = ρ_mix g (lattice, ρ_f = 1)
-    const double phi = N * vpl / double(fl.cells());
+    const double phi = N * vpl / double(fl.grid().interior_cells());
     const double rho_mix = 1 - phi + phi * rho_p / rho_f;
     const Vec3 gradp(0, 0, rho_mix * gl);
     fl.set_body_force({0, 0, -gradp[2]});
-    fl.set_body_force_eps({0, 0, gl});
     unresolved::CouplingOptions o;
     o.kernel_width = 3.0;
     unresolved::Coupling cpl(o);
@@ -83,7 +82,7 @@ Point settle(double d, double eps, std::ofstream* csv) {
     double sd0 = 0;
     int s = 0;
     for (; s < steps; ++s) {
-        cpl.before_fluid(fl, unresolved::GrainsView{x, v, dd, mm, {}, other}, gradp);
+        cpl.before_fluid(fl, unresolved::GrainsView{x, v, dd, mm, {}, other}, gradp, Vec3(0, 0, gl));
         fl.step();
         cpl.after_fluid(fl, f);
         Vec3 vm = Vec3::Zero();
@@ -95,8 +94,8 @@ Point settle(double d, double eps, std::ofstream* csv) {
         }
         vm /= double(N);
         double uz = 0, se = 0;
-        for (std::int64_t c = 0; c < fl.cells(); ++c) uz += fl.velocity()[3 * c + 2], se += fl.eps()[c];
-        const double ebar = se / double(fl.cells());
+        for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) uz += fl.porous_velocity()[3 * c + 2], se += fl.void_fraction()[c];
+        const double ebar = se / double(fl.grid().interior_cells());
         const double us = conv.to_si_velocity(ebar * (uz / se - vm[2]));
         if (csv && s % 5 == 0) *csv << fmt::format("{},{},{:.6g},{:.6g}\n", eps, s * conv.dt(), us / ut, ebar);
         const double sd = grain_eps_sd(cpl.grain_eps());

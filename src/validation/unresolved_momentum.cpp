@@ -24,7 +24,7 @@ validation::Result run() {
     ci.dx = dx, ci.density = rho_f, ci.viscosity = mu, ci.velocity = 0.02, ci.length = d;
     ci.target_tau = 0.8;
     units::Converter conv(ci);
-    unresolved::PorousFluid fl(n, n, n);
+    lbm::Fluid<> fl(n, n, n);
     fl.set_viscosity(conv.lattice_viscosity());
     fl.initialise(1.0, {0, 0, 0});
     dem::Params prm;

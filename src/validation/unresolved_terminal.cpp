@@ -31,7 +31,7 @@ Terminal settle(double d, double table, double cells_per_d, double width_cells, 
     ci.target_lattice_velocity = 0.04;
     units::Converter conv(ci);
     const int nx = nbox, ny = nbox, nz = 2 * nbox;
-    unresolved::PorousFluid fl(nx, ny, nz);
+    lbm::Fluid<> fl(nx, ny, nz);
     fl.set_viscosity(conv.lattice_viscosity());
     fl.initialise(1.0, {0, 0, 0});
     dem::Params prm;
@@ -61,7 +61,7 @@ Terminal settle(double d, double table, double cells_per_d, double width_cells, 
         const auto& p = sys.particles();
         // slip against the mean interstitial fluid velocity of the box
         double uz = 0, se = 0;
-        for (std::int64_t c = 0; c < fl.cells(); ++c) uz += fl.velocity()[3 * c + 2], se += fl.eps()[c];
+        for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) uz += fl.porous_velocity()[3 * c + 2], se += fl.void_fraction()[c];
         const double uf = conv.to_si_velocity(uz / se);
         const double slip = uf - p.v[0][2];
         if (csv) *csv << fmt::format("{},{:.6g},{:.6g},{:.6g}\n", d * 1e3, k * conv.dt(), slip / ut, p.v[0][2]);

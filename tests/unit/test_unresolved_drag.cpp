@@ -12,7 +12,7 @@
 #include "bridgelb/unresolved/drag_law.hpp"
 #include "bridgelb/unresolved/drag_schiller_naumann.hpp"
 #include "bridgelb/unresolved/options.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/unresolved/smoothing.hpp"
 
 using namespace bridgelb;
@@ -120,33 +120,35 @@ TEST(UnresolvedKernel, WeightsSumToOneEvenAtWalls) {
 TEST(UnresolvedPorous, UniformFlowAtUniformPorosityIsSteady) {
     // A uniform superficial flow through a uniform porous medium with no drag is an exact
     // steady solution of the Guo–Zhao scheme.
-    PorousFluid fl(6, 5, 4);
-    std::fill(fl.eps().begin(), fl.eps().end(), 0.6);
+    lbm::Fluid<> fl(6, 5, 4);
+    fl.enable_porous();
+    std::fill(fl.void_fraction().begin(), fl.void_fraction().end(), 0.6);
     fl.initialise(1.0, {0.01, -0.005, 0.002});
     for (int s = 0; s < 20; ++s) fl.step();
-    for (std::int64_t c = 0; c < fl.cells(); ++c) {
-        EXPECT_NEAR(fl.velocity()[3 * c], 0.01, 1e-14);
-        EXPECT_NEAR(fl.density()[c], 1.0, 1e-14);
+    for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) {
+        EXPECT_NEAR(fl.porous_velocity()[3 * c], 0.01, 1e-14);
+        EXPECT_NEAR(fl.density_at(c), 1.0, 1e-14);
     }
 }
 
 TEST(UnresolvedPorous, DarcyDragRelaxesToForceBalance) {
     // Uniform medium, body force G and a uniform implicit drag K U/ε: steady U = G ε / K.
-    PorousFluid fl(4, 4, 4);
+    lbm::Fluid<> fl(4, 4, 4);
+    fl.enable_porous();
     const double eps = 0.5, K = 0.8, G = 1e-4;
-    std::fill(fl.eps().begin(), fl.eps().end(), eps);
-    std::fill(fl.drag_K().begin(), fl.drag_K().end(), K);
+    std::fill(fl.void_fraction().begin(), fl.void_fraction().end(), eps);
+    std::fill(fl.drag_coefficient().begin(), fl.drag_coefficient().end(), K);
     fl.set_body_force({G, 0, 0});
     fl.initialise(1.0, {0, 0, 0});
     for (int s = 0; s < 200; ++s) fl.step();
-    EXPECT_NEAR(fl.velocity()[0], G * eps / K, 1e-12);
+    EXPECT_NEAR(fl.porous_velocity()[0], G * eps / K, 1e-12);
 }
 
 TEST(UnresolvedCoupling, GrainsGainWhatTheFluidLoses) {
     // Random grains in a periodic box with a sheared flow: the coupling forces on the fluid
     // and on the grains add up to zero, and the population momentum changes by exactly the
     // fluid's share.
-    PorousFluid fl(10, 8, 8);
+    lbm::Fluid<> fl(10, 8, 8);
     fl.set_viscosity(0.1);
     fl.initialise(1.0, {0, 0, 0});
     std::mt19937 rng(7);

@@ -135,6 +135,31 @@ public:
     /// Blocks the kernel reads the field in, while a declaration is in force (tests).
     std::size_t force_support_blocks() const { return force_sparse_ ? force_blocks_set_.size() : 0; }
 
+    // ---- volume-averaged (porous) formulation --------------------------------------------
+    /// The unresolved mode's fluid: the generalised lattice Boltzmann equation of Guo & Zhao
+    /// (2002, Phys. Rev. E 66:036304) in the same kernel, with a void fraction ε per cell and an
+    /// implicit drag coefficient density K per cell. The velocity is then the superficial one,
+    /// U = ε u; the equilibrium and the Guo source carry 1/ε on their quadratic terms, and the
+    /// force of a cell is F = F_field + body − K U/ε, solved for U implicitly:
+    ///   U = (Σ cᵢ fᵢ + (F_field + body)/2) / (ρ + K/(2ε)),
+    /// stable however large K is. Everything else (TRT, Bouzidi walls, faces, local viscosity
+    /// policies, checkpoints, diagnostics) is the same code as without it. Enabling it enables
+    /// the force field (dense) and sets ε = 1, K = 0. docs/theory/unresolved.md §2.
+    void enable_porous();
+    void disable_porous();
+    bool porous() const { return !eps_.empty(); }
+    /// Void fraction per interior cell (x fastest), in (0, 1]; written by the coupling.
+    std::span<double> void_fraction() { return eps_; }
+    std::span<const double> void_fraction() const { return eps_; }
+    /// Implicit drag coefficient density K per interior cell (≥ 0).
+    std::span<double> drag_coefficient() { return drag_K_; }
+    std::span<const double> drag_coefficient() const { return drag_K_; }
+    /// Superficial velocity U (3 per interior cell) the last collision used; velocity(),
+    /// fill_velocity(), fluxes and the face sweeps report it in porous mode.
+    std::span<const double> porous_velocity() const { return porous_u_; }
+    /// Checkpoint restore of the porous state (sizes as the spans above).
+    void restore_porous(std::span<const double> eps, std::span<const double> K, std::span<const double> U);
+
     // ---- geometry and boundaries --------------------------------------------------------
     void set_face(Face f, const FaceCondition& c);
     const FaceCondition& face(Face f) const { return faces_[f]; }
@@ -179,6 +204,15 @@ public:
     double volume_flux(int axis, int index) const;
     /// Mass flux Σ ρ u_axis through that plane.
     double mass_flux(int axis, int index) const;
+    /// Density of the interior cell with linear index lin (x fastest).
+    double density_at(std::int64_t lin) const;
+    /// Lattice ν of the interior cell lin at the last step (local policies: from its stored ω).
+    double viscosity_at(std::int64_t lin) const;
+    /// Cell flags, interior, x fastest (kFluid / kSolid).
+    std::span<const std::uint8_t> flags() const { return flag_; }
+    /// Σ cᵢ f*ᵢ over fluid cells of the stored post-collision populations: it changes each step
+    /// by exactly the total force applied (periodic box), the momentum bookkeeping's reference.
+    std::array<double, 3> population_momentum() const;
     double density(int x, int y, int z) const;
     std::array<double, 3> velocity(int x, int y, int z) const;
     /// Contiguous interior arrays (x fastest). Solid cells: ρ = 1, u = 0, ν = γ̇ = 0.
@@ -247,7 +281,7 @@ private:
     /// Sum over the fluid cells of the interior plane `axis` = `index` of what(ρ, u_axis).
     template <class What>
     double plane_sum(const char* who, int axis, int index, What what) const;
-    template <class Visc, bool kField, bool kOdd>
+    template <class Visc, bool kField, bool kOdd, bool kPorous>
     StepStats kernel(const Visc& visc);
 
     Grid g_;
@@ -274,6 +308,8 @@ private:
     std::unique_ptr<double[], Deleter> omega_, gamma_;
     bool shear_rate_valid_ = false;  // the last step was local
     mutable std::vector<double> omega_export_;  // local_omega()'s interior copy
+    // Porous formulation (enable_porous): ε, K per interior cell, U of the last collision.
+    std::vector<double, detail::LatticeAllocator<double>> eps_, drag_K_, porous_u_;
     std::vector<Run> runs_;
     std::vector<std::int64_t> run_cells_prefix_;  // cells before run r
     std::array<std::vector<Link>, 2> links_;  // by step parity

@@ -51,12 +51,17 @@ StepStats Fluid<Real>::step(const Visc& visc) {
     if constexpr (Visc::kLocal) {
         if (!omega_) reset_local_viscosity(nu_);
     }
+    if (porous() && field_.empty()) enable_force_field();
     apply_boundaries();
     StepStats st;
-    if (steps_ & 1)
-        st = field_.empty() ? kernel<Visc, false, true>(visc) : kernel<Visc, true, true>(visc);
+    // The porous formulation always reads the (dense) force field: it carries the coupling's
+    // explicit forces and the drag's known part.
+    if (porous())
+        st = (steps_ & 1) ? kernel<Visc, true, true, true>(visc) : kernel<Visc, true, false, true>(visc);
+    else if (steps_ & 1)
+        st = field_.empty() ? kernel<Visc, false, true, false>(visc) : kernel<Visc, true, true, false>(visc);
     else
-        st = field_.empty() ? kernel<Visc, false, false>(visc) : kernel<Visc, true, false>(visc);
+        st = field_.empty() ? kernel<Visc, false, false, false>(visc) : kernel<Visc, true, false, false>(visc);
     shear_rate_valid_ = Visc::kLocal;
     ++steps_;
     return st;
@@ -66,27 +71,44 @@ namespace detail {
 
 /// Pre-collision moments and non-equilibrium parts of one cell (V = double) or of 8 cells
 /// (V = vec8). np/nm: even/odd non-equilibrium of the 9 (i, opp i) pairs, Sp/Sm: Guo source.
+/// Porous cells (kPorous): ie = 1/ε, and u is the superficial velocity U.
 template <class V>
 struct CellState {
-    V rho, ir, ux, uy, uz, Fx, Fy, Fz, A, uF;
+    V rho, ir, ux, uy, uz, Fx, Fy, Fz, A, uF, ie;
     V np[9], nm[9], Sp[9], Sm[9];
 };
 
-template <class V>
-inline void prepare(const V (&f)[d3q19::Q], V Fx, V Fy, V Fz, CellState<V>& c) {
+/// kPorous: the Guo & Zhao (2002) equilibrium and source (1/ε on their quadratic terms) and
+/// the implicit drag −K U/ε folded into the velocity, U = (j + F/2)/(ρ + K/(2ε)), after which F
+/// is the total force the cell receives.
+template <bool kPorous = false, class V>
+inline void prepare(const V (&f)[d3q19::Q], V Fx, V Fy, V Fz, CellState<V>& c, V eps = V{}, V K = V{}) {
     using namespace d3q19;
     c.rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] +
             f[12] + f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
     const V jx = (f[1] - f[2]) + (f[7] - f[8]) + (f[9] - f[10]) + (f[11] - f[12]) + (f[13] - f[14]);
     const V jy = (f[3] - f[4]) + (f[7] - f[8]) - (f[9] - f[10]) + (f[15] - f[16]) + (f[17] - f[18]);
     const V jz = (f[5] - f[6]) + (f[11] - f[12]) - (f[13] - f[14]) + (f[15] - f[16]) - (f[17] - f[18]);
-    c.Fx = Fx, c.Fy = Fy, c.Fz = Fz;
     c.ir = 1.0 / c.rho;
-    c.ux = (jx + 0.5 * Fx) * c.ir;
-    c.uy = (jy + 0.5 * Fy) * c.ir;
-    c.uz = (jz + 0.5 * Fz) * c.ir;
-    const V usq = c.ux * c.ux + c.uy * c.uy + c.uz * c.uz;
-    c.uF = c.ux * Fx + c.uy * Fy + c.uz * Fz;
+    V usq;
+    if constexpr (kPorous) {
+        c.ie = 1.0 / eps;
+        const V kie = K * c.ie;
+        const V iden = 1.0 / (c.rho + 0.5 * kie);
+        c.ux = (jx + 0.5 * Fx) * iden;
+        c.uy = (jy + 0.5 * Fy) * iden;
+        c.uz = (jz + 0.5 * Fz) * iden;
+        Fx -= kie * c.ux, Fy -= kie * c.uy, Fz -= kie * c.uz;
+        usq = (c.ux * c.ux + c.uy * c.uy + c.uz * c.uz) * c.ie;
+        c.uF = (c.ux * Fx + c.uy * Fy + c.uz * Fz) * c.ie;
+    } else {
+        c.ux = (jx + 0.5 * Fx) * c.ir;
+        c.uy = (jy + 0.5 * Fy) * c.ir;
+        c.uz = (jz + 0.5 * Fz) * c.ir;
+        usq = c.ux * c.ux + c.uy * c.uy + c.uz * c.uz;
+        c.uF = c.ux * Fx + c.uy * Fy + c.uz * Fz;
+    }
+    c.Fx = Fx, c.Fy = Fy, c.Fz = Fz;
     c.A = c.rho * (1.0 - 1.5 * usq);
     // c·u and c·F of the odd direction of each pair (1,2), (3,4), …, (17,18).
     const V cu[9] = {c.ux, c.uy, c.uz, c.ux + c.uy, c.ux - c.uy, c.ux + c.uz, c.ux - c.uz, c.uy + c.uz, c.uy - c.uz};
@@ -95,25 +117,36 @@ inline void prepare(const V (&f)[d3q19::Q], V Fx, V Fy, V Fz, CellState<V>& c) {
     for (int p = 0; p < 9; ++p) {
         const double wp = p < 3 ? w1 : w2;
         const V fa = f[2 * p + 1], fb = f[2 * p + 2];
-        c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cu[p]);
+        if constexpr (kPorous) {
+            c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cu[p] * c.ie);
+            c.Sp[p] = wp * (9.0 * cu[p] * cF[p] * c.ie - 3.0 * c.uF);
+        } else {
+            c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cu[p]);
+            c.Sp[p] = wp * (9.0 * cu[p] * cF[p] - 3.0 * c.uF);
+        }
         c.nm[p] = 0.5 * (fa - fb) - (wp * 3.0) * c.rho * cu[p];
-        c.Sp[p] = wp * (9.0 * cu[p] * cF[p] - 3.0 * c.uF);
         c.Sm[p] = (wp * 3.0) * cF[p];
     }
 }
 
 /// Shear rate sqrt(2 S:S) from the non-equilibrium second moment with the Guo correction,
 /// S = −(3 ω_prev / 2ρ) [Π^neq + ½(F u + u F)].
-template <class V>
+/// Porous cells: the source's second moment is (F U + U F)/ε, and the result is the strain
+/// rate of the interstitial velocity, γ̇(U)/ε (exact for a uniform ε; at ε = 1 the same γ̇).
+template <bool kPorous = false, class V>
 inline V shear_rate(const CellState<V>& c, V omega_prev) {
-    const V Pxx = 2.0 * (c.np[0] + c.np[3] + c.np[4] + c.np[5] + c.np[6]) + c.Fx * c.ux;
-    const V Pyy = 2.0 * (c.np[1] + c.np[3] + c.np[4] + c.np[7] + c.np[8]) + c.Fy * c.uy;
-    const V Pzz = 2.0 * (c.np[2] + c.np[5] + c.np[6] + c.np[7] + c.np[8]) + c.Fz * c.uz;
-    const V Pxy = 2.0 * (c.np[3] - c.np[4]) + 0.5 * (c.Fx * c.uy + c.Fy * c.ux);
-    const V Pxz = 2.0 * (c.np[5] - c.np[6]) + 0.5 * (c.Fx * c.uz + c.Fz * c.ux);
-    const V Pyz = 2.0 * (c.np[7] - c.np[8]) + 0.5 * (c.Fy * c.uz + c.Fz * c.uy);
+    V s = 1.0 + V{};
+    if constexpr (kPorous) s = c.ie;
+    const V Pxx = 2.0 * (c.np[0] + c.np[3] + c.np[4] + c.np[5] + c.np[6]) + s * (c.Fx * c.ux);
+    const V Pyy = 2.0 * (c.np[1] + c.np[3] + c.np[4] + c.np[7] + c.np[8]) + s * (c.Fy * c.uy);
+    const V Pzz = 2.0 * (c.np[2] + c.np[5] + c.np[6] + c.np[7] + c.np[8]) + s * (c.Fz * c.uz);
+    const V Pxy = 2.0 * (c.np[3] - c.np[4]) + s * (0.5 * (c.Fx * c.uy + c.Fy * c.ux));
+    const V Pxz = 2.0 * (c.np[5] - c.np[6]) + s * (0.5 * (c.Fx * c.uz + c.Fz * c.ux));
+    const V Pyz = 2.0 * (c.np[7] - c.np[8]) + s * (0.5 * (c.Fy * c.uz + c.Fz * c.uy));
     const V PP = Pxx * Pxx + Pyy * Pyy + Pzz * Pzz + 2.0 * (Pxy * Pxy + Pxz * Pxz + Pyz * Pyz);
-    return 1.5 * omega_prev * c.ir * simd::sqrt(2.0 * PP);
+    const V g = 1.5 * omega_prev * c.ir * simd::sqrt(2.0 * PP);
+    if constexpr (kPorous) return g * c.ie;
+    return g;
 }
 
 /// Post-collision populations.
@@ -155,7 +188,7 @@ inline int count_true(simd::mask8 m) { return simd::count(m); }
 }  // namespace detail
 
 template <class Real>
-template <class Visc, bool kField, bool kOdd>
+template <class Visc, bool kField, bool kOdd, bool kPorous>
 StepStats Fluid<Real>::kernel(const Visc& visc) {
     using namespace d3q19;
     using simd::vec8;
@@ -180,6 +213,9 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
     const double magic = magic_;
     const double bfx = body_[0], bfy = body_[1], bfz = body_[2];
     const double* __restrict ff = field_.data();
+    const double* __restrict peps = eps_.data();
+    const double* __restrict pK = drag_K_.data();
+    double* __restrict pU = porous_u_.data();
     // Per 8-cell block: read the field (1) or not (0); all ones unless a support is declared.
     const std::uint8_t* __restrict fblk = force_sparse_ ? force_block_.data() : force_all_.data();
     // ω per cell in the padded Grid layout, read and rewritten in place; γ̇ streamed out.
@@ -224,10 +260,20 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
             }
         }
         detail::CellState<V> c;
-        detail::prepare(f, Fx, Fy, Fz, c);
+        if constexpr (kPorous) {
+            detail::prepare<true>(f, Fx, Fy, Fz, c, load(peps + l), load(pK + l));
+            if constexpr (kBlock) {
+                for (int j = 0; j < 8; ++j)
+                    pU[3 * (l + j)] = c.ux[j], pU[3 * (l + j) + 1] = c.uy[j], pU[3 * (l + j) + 2] = c.uz[j];
+            } else {
+                pU[3 * l] = c.ux, pU[3 * l + 1] = c.uy, pU[3 * l + 2] = c.uz;
+            }
+        } else {
+            detail::prepare(f, Fx, Fy, Fz, c);
+        }
         V op = rx.omega_plus + V{}, om = rx.omega_minus + V{};
         if constexpr (kLocal) {
-            const V gam = detail::shear_rate(c, load(om_cell + i));
+            const V gam = detail::shear_rate<kPorous>(c, load(om_cell + i));
             V nu = detail::policy_nu(visc, simd::max(gam, double(visc.shear_rate_floor) + V{}));
             const V nu_min = double(visc.nu_min) + V{}, nu_max = double(visc.nu_max) + V{};
             const auto low = nu < nu_min, high = nu > nu_max;

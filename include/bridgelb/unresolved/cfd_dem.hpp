@@ -16,14 +16,13 @@
 #include "bridgelb/dem/system.hpp"
 #include "bridgelb/units/converter.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
 
 namespace bridgelb::unresolved {
 
 class CfdDem {
 public:
     /// origin: SI position of the lattice corner (cell (0,0,0) spans [origin, origin + dx)).
-    CfdDem(PorousFluid& fluid, dem::System& dem, const units::Converter& conv, CouplingOptions opt,
+    CfdDem(lbm::Fluid<double>& fluid, dem::System& dem, const units::Converter& conv, CouplingOptions opt,
            const Vec3& origin, int dem_substeps);
 
     void set_mean_pressure_gradient(const Vec3& grad_p_si);  ///< Pa/m
@@ -43,13 +42,13 @@ public:
     Vec3 to_lattice(const Vec3& x) const { return (x - origin_) / conv_.dx(); }
 
 private:
-    PorousFluid& fl_;
+    lbm::Fluid<double>& fl_;
     dem::System& dem_;
     const units::Converter& conv_;
     Coupling cpl_;
     Vec3 origin_;
     int nsub_;
-    Vec3 gradp_ = Vec3::Zero();
+    Vec3 gradp_ = Vec3::Zero(), force_eps_ = Vec3::Zero();
     std::vector<Vec3> xl_, vl_, other_, flat_, fhyd_, vprev_;
     bool have_prev_ = false;  // vprev_ and fhyd_ hold the previous step (same particle set)
     std::vector<double> dl_, ml_;

@@ -25,7 +25,7 @@
 
 #include "bridgelb/core/vec3.hpp"
 #include "bridgelb/unresolved/drag_law.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/unresolved/smoothing.hpp"
 
 namespace bridgelb::unresolved {
@@ -50,16 +50,23 @@ struct GrainsView {
     std::span<const Vec3> other;           ///< other known forces over the step (gravity, contacts), or empty
 };
 
+/// Periodic axes of a fluid (both faces of the axis periodic).
+std::array<bool, 3> periodic_axes(const lbm::Fluid<double>& fl);
+
 class Coupling {
 public:
     explicit Coupling(CouplingOptions o = {});
     const CouplingOptions& options() const { return o_; }
 
-    /// Steps 1–5 above; grad_p_mean is the imposed mean pressure gradient (lattice force
-    /// density) that the caller also applies to the fluid as a body force −grad_p_mean.
-    void before_fluid(PorousFluid& fl, const GrainsView& g, const Vec3& grad_p_mean = Vec3::Zero());
+    /// Steps 1–5 above, on the fluid's porous formulation (enabled here if it is not yet):
+    /// writes its void fraction, drag coefficient and force field. grad_p_mean is the imposed
+    /// mean pressure gradient (lattice force density) that the caller also applies to the fluid
+    /// as a body force −grad_p_mean; force_eps a force density the fluid gets multiplied by
+    /// the local ε (ρ_f ε g of the momentum equation).
+    void before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const Vec3& grad_p_mean = Vec3::Zero(),
+                      const Vec3& force_eps = Vec3::Zero());
     /// Total hydrodynamic force (drag + pressure gradient + viscous) on each grain, lattice.
-    void after_fluid(const PorousFluid& fl, std::span<Vec3> force);
+    void after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force);
 
     // Diagnostics of the last exchange (lattice units).
     Vec3 fluid_exchange() const { return fluid_ex_; }   ///< Σ_c of the coupling forces on the fluid
@@ -82,6 +89,7 @@ private:
     int nslab_ = 1;
     std::vector<double> beta_, eps_i_, re_i_, solid_frac_, gradrho_, lapu_;
     std::vector<Vec3> vt_, fexp_, ub_i_, fd_i_;
+    std::vector<double> M_, Fe_;  // per cell: the drag's known part Σ W β' ṽ, the explicit exchange
     Vec3 fluid_ex_ = Vec3::Zero(), grain_ex_ = Vec3::Zero();
 };
 

@@ -1,14 +1,24 @@
-// Open faces and solid flags of the porous fluid (velocity inlet, pressure outlet, halfway
-// bounce-back at flagged cells).
+// The volume-averaged (porous) formulation of lbm::Fluid (Guo & Zhao 2002): open faces and solid
+// flags (velocity inlet, pressure outlet, halfway bounce-back at flagged cells), Darcy drag.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "bridgelb/core/error.hpp"
-#include "bridgelb/unresolved/porous_fluid.hpp"
+#include "bridgelb/lbm/fluid.hpp"
 
 using namespace bridgelb;
-using namespace bridgelb::unresolved;
+
+namespace {
+double mean_density(const lbm::Fluid<>& fl, int z) {  // over the fluid cells of the plane
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < fl.ny(); ++y)
+        for (int x = 0; x < fl.nx(); ++x)
+            if (fl.is_fluid(x, y, z)) sum += fl.density(x, y, z), ++n;
+    return sum / n;
+}
+}  // namespace
 
 namespace {
 // A column with a uniform Darcy resistance K (F = −K U/ε per cell), periodic sides, a velocity
@@ -18,53 +28,55 @@ namespace {
 struct Column {
     int n = 4, nz = 24;
     double eps = 0.6, K = 0.02, U0 = 0.01;
-    PorousFluid fl{n, n, nz};
+    lbm::Fluid<> fl{n, n, nz};
     Column() {
         fl.set_viscosity(0.1);
+        fl.enable_porous();
         fl.set_face(lbm::z_lo, lbm::FaceCondition::velocity({0, 0, U0}));
         fl.set_face(lbm::z_hi, lbm::FaceCondition::pressure(1.0));
-        for (auto& e : fl.eps()) e = eps;
-        for (auto& k : fl.drag_K()) k = K;
+        for (auto& e : fl.void_fraction()) e = eps;
+        for (auto& k : fl.drag_coefficient()) k = K;
         fl.initialise(1.0, {0, 0, 0});
         for (int s = 0; s < 6000; ++s) fl.step();
     }
 };
 }  // namespace
 
-TEST(UnresolvedFaces, VelocityInletCarriesItsFluxThroughEveryPlane) {
+TEST(PorousFluid, VelocityInletCarriesItsFluxThroughEveryPlane) {
     Column c;
     const double q0 = c.U0 * c.n * c.n;
     EXPECT_NEAR(c.fl.volume_flux(2, 0), q0, 5e-3 * q0);  // the imposed velocity, at the first cell
-    const double m0 = c.fl.mean_density(2, 0) * c.fl.volume_flux(2, 0);
+    const double m0 = mean_density(c.fl, 0) * c.fl.volume_flux(2, 0);
     for (int z = 1; z < c.nz; ++z)
-        EXPECT_NEAR(c.fl.mean_density(2, z) * c.fl.volume_flux(2, z), m0, 1e-6 * m0) << "plane z = " << z;
+        EXPECT_NEAR(mean_density(c.fl, z) * c.fl.volume_flux(2, z), m0, 1e-6 * m0) << "plane z = " << z;
 }
 
-TEST(UnresolvedFaces, PressureDropOfADarcyColumn) {
+TEST(PorousFluid, PressureDropOfADarcyColumn) {
     Column c;
     // slope between two interior planes, away from the faces' first cell
     const int z0 = 4, z1 = c.nz - 5;
-    const double slope = (c.fl.mean_density(2, z0) - c.fl.mean_density(2, z1)) / double(z1 - z0);
+    const double slope = (mean_density(c.fl, z0) - mean_density(c.fl, z1)) / double(z1 - z0);
     double Umean = 0;
     for (int z = z0; z <= z1; ++z) Umean += c.fl.volume_flux(2, z) / (c.n * c.n) / double(z1 - z0 + 1);
     const double expected = 3.0 * c.K * Umean / c.eps;
     EXPECT_NEAR(slope, expected, 1e-2 * expected);
     // the pressure face holds the density of the ghost plane, one cell beyond the last
-    EXPECT_NEAR(c.fl.mean_density(2, c.nz - 1), 1.0 + expected, 0.1 * expected);
+    EXPECT_NEAR(mean_density(c.fl, c.nz - 1), 1.0 + expected, 0.1 * expected);
 }
 
-TEST(UnresolvedFaces, SolidFlagsBlockFlow) {
+TEST(PorousFluid, SolidFlagsBlockFlow) {
     // A plug of solid cells across half the section: the flux passes the other half only, and
     // no momentum is found in the solid cells.
     const int n = 6, nz = 16;
-    PorousFluid fl(n, n, nz);
+    lbm::Fluid<> fl(n, n, nz);
     fl.set_viscosity(0.1);
+    fl.enable_porous();
     std::vector<std::uint8_t> flags(std::size_t(n) * n * nz, lbm::kFluid);
     for (int y = 0; y < n / 2; ++y)
         for (int x = 0; x < n; ++x) flags[fl.grid().linear(x, y, nz / 2)] = lbm::kSolid;
     fl.set_flags(flags);
     EXPECT_EQ(fl.fluid_cells(), std::int64_t(n) * n * nz - n * n / 2);
-    fl.set_periodic(0, true), fl.set_periodic(1, false);
+    fl.set_face(lbm::y_lo, lbm::FaceCondition::wall()), fl.set_face(lbm::y_hi, lbm::FaceCondition::wall());
     fl.set_face(lbm::z_lo, lbm::FaceCondition::velocity({0, 0, 0.01}));
     fl.set_face(lbm::z_hi, lbm::FaceCondition::pressure(1.0));
     fl.initialise(1.0, {0, 0, 0});
@@ -76,18 +88,19 @@ TEST(UnresolvedFaces, SolidFlagsBlockFlow) {
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) {
                 const auto l = fl.grid().linear(x, y, z);
-                if (!fl.solid()[l]) m += fl.density()[l] * fl.velocity()[3 * l + 2];
+                if (fl.is_fluid(x, y, z)) m += fl.density_at(l) * fl.porous_velocity()[3 * l + 2];
             }
         return m;
     };
     EXPECT_NEAR(mass_flux(nz / 2), mass_flux(0), 1e-3 * std::abs(mass_flux(0)));
     EXPECT_NEAR(mass_flux(nz - 2), mass_flux(0), 1e-3 * std::abs(mass_flux(0)));
 
-    for (int x = 0; x < n; ++x) EXPECT_EQ(fl.velocity()[3 * fl.grid().linear(x, 0, nz / 2) + 2], 0.0);
+    for (int x = 0; x < n; ++x) EXPECT_EQ(fl.velocity(x, 0, nz / 2)[2], 0.0);
 }
 
-TEST(UnresolvedFaces, PeriodicFaceNeedsPeriodicOpposite) {
-    PorousFluid fl(4, 4, 4);
+TEST(PorousFluid, PeriodicFaceNeedsPeriodicOpposite) {
+    lbm::Fluid<> fl(4, 4, 4);
+    fl.enable_porous();
     fl.set_face(lbm::x_lo, lbm::FaceCondition::pressure(1.0));
     fl.initialise(1.0, {0, 0, 0});
     EXPECT_THROW(fl.step(), InputError);

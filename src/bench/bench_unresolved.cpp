@@ -1,4 +1,4 @@
-// bench unresolved: one coupled unresolved step (DESIGN §2) on a 100³ lattice with 20 000
+// bench unresolved: one coupled unresolved step (docs/design.md §2) on a 100³ lattice with 20 000
 // grains — the step time split into coupling (void fraction, interpolation, drag, spreading,
 // before + after the fluid), fluid (porous stream–collide) and DEM (substeps with contacts),
 // reported with the STREAM-copy roofline of the fluid part.

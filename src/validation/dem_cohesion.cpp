@@ -2,7 +2,7 @@
 // cohesion_model_sjkr). (1) At prescribed overlaps the cohesive force equals k·A, with A the
 // overlap-circle area computed here independently from the lens geometry,
 // A = π (R_i² − x²), x = (l² + R_i² − R_j²)/(2l); at a wall A = π(R² − l²). (2) Two equal spheres released at rest (no gravity, e = 0.5) settle where the
-// Hertz repulsion (4/3) Y* √(R*δ) δ balances k (π/4) δ (4R − δ) (REFERENCE §5.4 [DER]), solved
+// Hertz repulsion (4/3) Y* √(R*δ) δ balances k (π/4) δ (4R − δ) (docs/references.md §5.4 [DER]), solved
 // here by bisection. Tolerance 2 % (issue 4). The static tolerance is the round-off bound of
 // an area computed from the centre distance: 64 ε (l/δ + 1), ε the double precision epsilon.
 #include <fmt/format.h>
@@ -119,7 +119,7 @@ Result cohesion() {
     r.quantity = "equilibrium overlap of two cohesive spheres (worst relative error); static F = kA checked to round-off";
     r.value = worst_eq, r.reference = 0, r.rel_error = worst_eq, r.tolerance = 0.02;
     r.pass = worst_eq <= 0.02 && worst_static <= 1.0;
-    r.source = "Eqs. (5)-(6) of the reference study; LIGGGHTS cohesion_model_sjkr; REFERENCE §5.4 [DER]";
+    r.source = "Eqs. (5)-(6) of the reference study; LIGGGHTS cohesion_model_sjkr; docs/references.md §5.4 [DER]";
     r.extra = {{"static_worst_error_over_tolerance", worst_static}, {"static", stat}, {"equilibrium", eq}};
     return r;
 }

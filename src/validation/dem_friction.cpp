@@ -1,5 +1,5 @@
 // Validations of the tangential and rolling laws for one sphere on a plane wall (Hertz
-// normal, gravity 9.81 m/s²), against rigid-body mechanics (REFERENCE §5.3 [DER]):
+// normal, gravity 9.81 m/s²), against rigid-body mechanics (docs/references.md §5.3 [DER]):
 //  dem-sliding:     launched sliding at v0 with ω = 0 and Coulomb μ, the sphere starts to roll
 //                   at v = 5v0/7 after t = 2v0/(7μg) (Itasca PFC "single ball on a flat
 //                   surface" is the same test: r = 5 mm, ρ = 2500, v0 = 1 m/s, μ = 0.8).
@@ -63,7 +63,7 @@ Result sliding() {
     const double t_ref = 2 * v0 / (7 * mu * kG), v_ref = 5 * v0 / 7;
     const double et = std::abs(t_roll - t_ref) / t_ref, ev = std::abs(v_roll - v_ref) / v_ref;
     Result r = compare("dem-sliding", "time at which rolling starts (s)", t_roll, t_ref, 0.02,
-                       "rigid-body mechanics, REFERENCE §5.3 [DER]; Itasca PFC single ball on a flat surface");
+                       "rigid-body mechanics, docs/references.md §5.3 [DER]; Itasca PFC single ball on a flat surface");
     r.rel_error = std::max(et, ev);
     r.pass = std::isfinite(r.rel_error) && r.rel_error <= r.tolerance;
     r.quantity = "rolling onset time and velocity (rel_error: the larger of the two)";
@@ -96,7 +96,7 @@ Result rolling_cdt() {
     }
     const double s_ref = 7 * v0 * v0 / (10 * mur * kG), t_ref = 7 * v0 / (5 * mur * kG);
     Result r = compare("dem-rolling-cdt", "rolling distance to the first zero of ω (m)", s_stop, s_ref, 0.02,
-                       "rigid-body mechanics with M = μ_r F_n R, REFERENCE §5.3 [DER] (LIGGGHTS rolling_model_cdt)");
+                       "rigid-body mechanics with M = μ_r F_n R, docs/references.md §5.3 [DER] (LIGGGHTS rolling_model_cdt)");
     r.extra = {{"t_stop", t_stop}, {"t_stop_reference", t_ref},
                {"t_error", std::abs(t_stop - t_ref) / t_ref}, {"mu_r", mur}, {"v0", v0}};
     return r;

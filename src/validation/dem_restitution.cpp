@@ -2,9 +2,9 @@
 // and `hertz` normal laws. Measured restitution and contact time against
 //   hooke: the exact linear spring-dashpot solution, e = exp(−πζ/√(1−ζ²)), t_c = π/ω_d;
 //          with the force clipped at zero, e_F and t_F of the same ODE (Schwager & Pöschel
-//          2007), tabulated in REFERENCE §5.1 [DER];
+//          2007), tabulated in docs/references.md §5.1 [DER];
 //   hertz: LIGGGHTS damping restores e exactly (unclipped); clipped values and the damped
-//          contact time t/t_c,el from RK4 integration of the same law, REFERENCE §5.2 [DER];
+//          contact time t/t_c,el from RK4 integration of the same law, docs/references.md §5.2 [DER];
 //          elastic contact time t_c = 2.868 (m*²/(R* Y*² v))^{1/5} (Hertz 1882; Johnson 1985).
 // Tolerance 1 % on every e and t_c (issue 4). dt = t_c/4000: the damping uses the half-step velocity (first order in dt).
 #include <fmt/format.h>
@@ -24,7 +24,7 @@ using namespace bridgelb::dem;
 struct RefRow {
     double e, e_clipped, tF_omega0, hertz_tc_ratio, hertz_e_clipped;
 };
-// REFERENCE §5.1 (hooke: e_actual_if_force_clipped, t_F ω0) and §5.2 (hertz: measured e with
+// docs/references.md §5.1 (hooke: e_actual_if_force_clipped, t_F ω0) and §5.2 (hertz: measured e with
 // limitForce on, t_contact/t_c_elastic), rows e = 0.1, 0.5, 0.9.
 constexpr RefRow kRef[] = {
     {0.1, 0.25273, 2.32669, 1.5108, 0.2527},
@@ -157,8 +157,8 @@ Result run_case(NormalLaw law) {
     r.rel_error = worst;
     r.tolerance = 0.01;
     r.pass = std::isfinite(worst) && worst <= r.tolerance;
-    r.source = hertz ? "Hertz 1882 / LIGGGHTS normal_model_hertz; REFERENCE §5.2 [DER] clipped e and damped t_c"
-                     : "exact linear spring-dashpot solution; REFERENCE §5.1 [DER] (Schwager & Pöschel 2007 clipped e_F, t_F)";
+    r.source = hertz ? "Hertz 1882 / LIGGGHTS normal_model_hertz; docs/references.md §5.2 [DER] clipped e and damped t_c"
+                     : "exact linear spring-dashpot solution; docs/references.md §5.1 [DER] (Schwager & Pöschel 2007 clipped e_F, t_F)";
     r.extra["impacts"] = rows;
     r.extra["worst"] = worst_what;
     return r;

@@ -1,10 +1,10 @@
 // Validation (reported, not gated): creeping flow of a power-law fluid past a fixed resolved
 // sphere, drag correction X(n) defined by F_D = 3π K U^n d^{2−n} X(n), i.e. C_D = 24 X/Re_PL with
-// Re_PL = ρ U^{2−n} d^n / K (REFERENCE.md §3.4 gives C_D and Re_PL so, but writes the force as
-// 3π K d^n U^{2−n} X, which is not a force: the exponents are swapped there),
+// Re_PL = ρ U^{2−n} d^n / K (docs/references.md §3.4; the data sheet first used wrote the force as
+// 3π K d^n U^{2−n} X, which is not a force: the exponents were swapped there),
 // for n = 0.6 and 0.8, against the closed-form fit attributed to Renaud, Mauret & Chhabra
 // (2004, Can. J. Chem. Eng. 82:1066), X(n) = 6^{(n−1)/2} [3/(n² + n + 1)]^{n+1}: X(0.6) = 1.381,
-// X(0.8) = 1.213. REFERENCE.md flags those values as recalled and unverified, so the case
+// X(0.8) = 1.213. docs/references.md §3.4 flags those values as unverified, so the case
 // reports the figures and always passes; rel_error is the larger deviation, for reading only.
 // Setup: d = 8 dx in a cube of edge 8 d, velocity U on five faces (uniform stream at the box
 // boundary), pressure outlet at x_hi; TRT; power-law ν = K γ̇^{n−1} clamped to τ ∈ [0.51, 8];
@@ -106,7 +106,7 @@ validation::Result powerlaw_sphere_drag() {
     res.tolerance = 0;
     res.pass = true;
     res.source =
-        "REFERENCE.md §3.4: X(n) = 6^((n-1)/2) [3/(n^2+n+1)]^(n+1), attributed to Renaud, Mauret & "
+        "docs/references.md §3.4: X(n) = 6^((n-1)/2) [3/(n^2+n+1)]^(n+1), attributed to Renaud, Mauret & "
         "Chhabra 2004 [MEM, unverified]";
     res.extra["gated"] = false;
     res.extra["runs"] = rows;
@@ -120,6 +120,6 @@ validation::Result powerlaw_sphere_drag() {
 BRIDGELB_VALIDATION(
     "powerlaw-sphere-drag",
     "fixed IBM sphere in creeping power-law flow (n = 0.6, 0.8): drag correction X(n), reported "
-    "against REFERENCE.md §3.4 (unverified, not gated)",
+    "against docs/references.md §3.4 (unverified, not gated)",
     powerlaw_sphere_drag);
 }  // namespace

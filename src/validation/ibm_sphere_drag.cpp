@@ -2,7 +2,7 @@
 // coefficient C_d = F_x / (½ ρ U² π d²/4) against the standard drag curve of Clift, Grace &
 // Weber (1978), "Bubbles, Drops and Particles", Table 5.2, for 20 < Re ≤ 260:
 //   C_d = 24/Re [1 + 0.1935 Re^0.6305]        (Re = 20: 2.715; Re = 100: 1.087)
-// (REFERENCE.md §6.1; the same form is in CalebBell/fluids drag.py::Clift and is the reference
+// (docs/references.md §6.1; the same form is in CalebBell/fluids drag.py::Clift and is the reference
 // of Basilisk's fixed-sphere Re = 20 test). At Re = 20 the lower branch, 24/Re [1 + 0.1315
 // Re^{0.82 − 0.05 log10 Re}], gives 2.717: the two branches meet there. Tolerance 5 %.
 // Setup: d = 12 dx nominal (a = d/2 in C_d; markers retracted by the calibrated r_d), TRT

@@ -1,7 +1,7 @@
 // Validation: power-law fluid (n = 0.5) in a circular pipe, walls by interpolated bounce-back
 // (Bouzidi et al. 2001) from the voxelised cylinder, driven by a body force. Reference: the
 // power-law Hagen–Poiseuille flow rate Q = π n/(3n+1) (G/(2K))^{1/n} R^{3+1/n}
-// (REFERENCE.md §3.2; Bird, Stewart & Lightfoot 2002 Problem 8B.?; Chhabra & Richardson 2008
+// (docs/references.md §3.2; Bird, Stewart & Lightfoot 2002 Problem 8B.?; Chhabra & Richardson 2008
 // Eq. 3.9). Tolerance 2% on Q at R = 16 cells.
 #include <cmath>
 #include <fmt/format.h>
@@ -103,7 +103,7 @@ validation::Result powerlaw_pipe_n05() {
                                  "flow rate Q of a power-law (n = 0.5) pipe flow, R = 16 cells, interpolated "
                                  "bounce-back, TRT Λ=3/16",
                                  fine.Q, fine.Qa, 0.02,
-                                 "power-law Hagen–Poiseuille, REFERENCE.md §3.2 (Chhabra & Richardson 2008)");
+                                 "power-law Hagen–Poiseuille, docs/references.md §3.2 (Chhabra & Richardson 2008)");
     r.pass = r.pass && fine.converged;
     r.extra["R_cells"] = 16;
     r.extra["tau_wall"] = 0.65;

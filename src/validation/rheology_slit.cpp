@@ -1,7 +1,7 @@
 // Validation of the local (non-Newtonian) viscosity path in a body-force-driven slit:
 //  * powerlaw-slit-n0.5, powerlaw-slit-n1.5 — power-law fluid, h = 32 cells (half-width),
 //    against u(y) = n/(n+1) (G/K)^{1/n} [h^{1+1/n} − |y|^{1+1/n}]
-//    (REFERENCE.md §3.1; Bird, Stewart & Lightfoot 2002; Chhabra & Richardson 2008), L2
+//    (docs/references.md §3.1; Bird, Stewart & Lightfoot 2002; Chhabra & Richardson 2008), L2
 //    relative error ≤ 1% outside the clamped core, observed order from h = 8, 16, 32 ≥ 1.5;
 //  * bingham-slit — Papanastasiou-regularised Bingham fluid against the ideal Bingham plug
 //    flow (yield surface within 1 cell, L2 ≤ 3%);
@@ -101,7 +101,7 @@ PowerLawSlit powerlaw_slit(double n, int h, double nu_wall, double tol) {
     p.n = n, p.h = h, p.umax = 0.02;
     const double gw = (n + 1) / n * p.umax / h;         // wall shear rate, γ̇_w = (n+1)/n u_max/h
     p.K = nu_wall * std::pow(gw, 1 - n);                 // ν_w = K γ̇_w^{n−1}
-    p.G = p.K * std::pow(p.umax, n) * std::pow((n + 1) / n, n) / std::pow(double(h), n + 1);  // REFERENCE §3.1
+    p.G = p.K * std::pow(p.umax, n) * std::pow((n + 1) / n, n) / std::pow(double(h), n + 1);  // docs/references.md §3.1
     LatticeViscosity<rheology::PowerLaw> visc{{p.K, n}, rheology::nu_of_tau(0.51), rheology::nu_of_tau(5.0), 1e-12};
     p.s = run_slit(2 * h, p.G, visc, nu_wall, tol, 3000000);
     const double hh = h;
@@ -130,7 +130,7 @@ validation::Result powerlaw_slit_case(double n, const char* name) {
                                  "L2 relative error of u(y) outside the clamped core, h = 32 cells, TRT Λ=3/16, "
                                  "halfway bounce-back; and observed order from h = 8, 16, 32",
                                  fine.l2, 0.0, tol_l2,
-                                 "power-law slit profile, REFERENCE.md §3.1 (Bird, Stewart & Lightfoot 2002; "
+                                 "power-law slit profile, docs/references.md §3.1 (Bird, Stewart & Lightfoot 2002; "
                                  "Chhabra & Richardson 2008)");
     r.rel_error = fine.l2;
     const bool all_converged = std::all_of(runs.begin(), runs.end(), [](auto& x) { return x.s.converged; });
@@ -302,7 +302,7 @@ validation::Result powerlaw_start_from_rest() {
                                  "n = 0.4 SI mud from rest: finite for 1000 steps, then L2 relative error of the "
                                  "steady u(y) outside the clamped core",
                                  l2, 0.0, 0.01,
-                                 "power-law slit profile, REFERENCE.md §3.1; SI→lattice via rheology::map_to_lattice");
+                                 "power-law slit profile, docs/references.md §3.1; SI→lattice via rheology::map_to_lattice");
     r.rel_error = l2;
     r.pass = finite && sr.converged && std::isfinite(l2) && l2 <= 0.01;
     r.extra["finite_first_1000_steps"] = finite;

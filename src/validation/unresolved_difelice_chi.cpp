@@ -1,5 +1,5 @@
 // difelice-chi: χ(Re) and the voidage factor ε^(−χ) of Di Felice (1994) against the table of
-// ../shared/reference/REFERENCE.md §4.1 (values copied below with that citation).
+// docs/references.md §4.1 (values copied below with that citation).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@ namespace {
 using namespace bridgelb;
 
 validation::Result run() {
-    // REFERENCE.md §4.1 [DER from Di Felice 1994, IJMF 20:153]: Re_p, chi, eps^-chi at ε =
+    // docs/references.md §4.1 [DER from Di Felice 1994, IJMF 20:153]: Re_p, chi, eps^-chi at ε =
     // 0.4, 0.5, 0.6, 0.8, 0.9.
     const double t[][7] = {
         {0.01, 3.6986, 29.635, 12.983, 6.615, 2.283, 1.477}, {0.1, 3.6714, 28.908, 12.741, 6.524, 2.269, 1.472},
@@ -59,11 +59,11 @@ validation::Result run() {
     res.rel_error = worst;
     res.tolerance = 1.0;  // every entry rounds to the printed value
     res.pass = worst <= res.tolerance;
-    res.source = "Di Felice (1994) IJMF 20:153, Eq. 9; table ../shared/reference/REFERENCE.md §4.1";
+    res.source = "Di Felice (1994) IJMF 20:153, Eq. 9; table docs/references.md §4.1";
     res.extra["rows"] = rows;
     res.extra["max_relative_deviation"] = worst_rel;
     return res;
 }
 
-BRIDGELB_VALIDATION("difelice-chi", "Di Felice chi(Re) and voidage factor against REFERENCE.md §4.1", run);
+BRIDGELB_VALIDATION("difelice-chi", "Di Felice chi(Re) and voidage factor against docs/references.md §4.1", run);
 }  // namespace

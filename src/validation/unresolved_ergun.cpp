@@ -1,4 +1,4 @@
-// ergun / ergun-difelice: the fixed bed of REFERENCE.md §4.3 (CFDEM ErgunTestMPI parameters:
+// ergun / ergun-difelice: the fixed bed of docs/references.md §4.3 (CFDEM ErgunTestMPI parameters:
 // d_p = 1 mm, ε = 0.451335, ν = 1.5e-4 m²/s, ρ_f = 10 kg/m³, L = 0.0156 m). A periodic column
 // of fixed grains (one per cell, jittered by ±0.15 dx, so the void fraction and the flow are not
 // uniform), driven by a mean pressure gradient G; the superficial velocity U is measured and
@@ -24,7 +24,7 @@ using namespace bridgelb;
 
 constexpr double kD = 1e-3, kEps = 0.451335, kNu = 1.5e-4, kRho = 10, kL = 0.0156;
 
-// Ergun (1952), as in REFERENCE.md §4.3 (CalebBell/fluids packed_bed.py::Ergun).
+// Ergun (1952), as in docs/references.md §4.3 (CalebBell/fluids packed_bed.py::Ergun).
 double ergun_dp(double U, double eps, double L) {
     const double mu = kNu * kRho;
     return L * (150 * mu * (1 - eps) * (1 - eps) * U / (eps * eps * eps * kD * kD) +
@@ -32,7 +32,7 @@ double ergun_dp(double U, double eps, double L) {
 }
 
 validation::Result run_law(const std::string& name, unresolved::DragLaw law) {
-    // REFERENCE.md §4.3 Ergun values at U = 0.002, 0.005, 0.01 m/s (Pa): 22.9921, 57.5046, 115.0906
+    // docs/references.md §4.3 Ergun values at U = 0.002, 0.005, 0.01 m/s (Pa): 22.9921, 57.5046, 115.0906
     const double Us[3] = {0.002, 0.005, 0.01};
     const double dx = kD * std::cbrt(M_PI / (6 * (1 - kEps)));  // one grain per cell gives ε
     const int nx = 8, ny = 8, nz = 16;
@@ -98,14 +98,14 @@ validation::Result run_law(const std::string& name, unresolved::DragLaw law) {
     r.quantity = "largest relative deviation of the bed pressure drop from Ergun, U = 0.002-0.01 m/s";
     r.value = worst, r.reference = 0, r.rel_error = worst, r.tolerance = 0.10;
     r.pass = worst <= r.tolerance;
-    r.source = "Ergun (1952); REFERENCE.md §4.3 (CFDEM ErgunTestMPI parameters)";
+    r.source = "Ergun (1952); docs/references.md §4.3 (CFDEM ErgunTestMPI parameters)";
     r.extra["points"] = rows;
     r.extra["drag_law"] = unresolved::drag_law_name(law);
     return r;
 }
 
-BRIDGELB_VALIDATION("ergun", "fixed bed, gidaspow drag: pressure drop vs Ergun (REFERENCE.md §4.3)",
+BRIDGELB_VALIDATION("ergun", "fixed bed, gidaspow drag: pressure drop vs Ergun (docs/references.md §4.3)",
                     [] { return run_law("ergun", unresolved::DragLaw::Gidaspow); });
-BRIDGELB_VALIDATION("ergun-difelice", "fixed bed, Di Felice drag: pressure drop vs Ergun (REFERENCE.md §4.3)",
+BRIDGELB_VALIDATION("ergun-difelice", "fixed bed, Di Felice drag: pressure drop vs Ergun (docs/references.md §4.3)",
                     [] { return run_law("ergun-difelice", unresolved::DragLaw::DiFelice); });
 }  // namespace

@@ -1,4 +1,4 @@
-// ergun-fluidised: the second half of REFERENCE.md §4.3 — free grains on a distributor, fed
+// ergun-fluidised: the second half of docs/references.md §4.3 — free grains on a distributor, fed
 // through a velocity inlet, with a pressure outlet at the top. Below minimum fluidisation the
 // bed is fixed and ΔP follows Ergun; above it the bed is carried by the fluid and ΔP levels
 // off at its buoyant weight per area, (1 − ε)(ρ_p − ρ_f) g L.
@@ -165,7 +165,7 @@ validation::Result run() {
     r.quantity = "largest relative deviation of the fluidised-bed pressure drop from the bed weight, U = 1.5, 2 U_mf";
     r.value = worst, r.reference = plateau, r.rel_error = worst, r.tolerance = 0.10;
     r.pass = worst <= r.tolerance;
-    r.source = "bed weight (1-eps)(rho_p-rho_f) g L (84.2 Pa here; 167.09 Pa at CFDEM's gas density); REFERENCE.md §4.3";
+    r.source = "bed weight (1-eps)(rho_p-rho_f) g L (84.2 Pa here; 167.09 Pa at CFDEM's gas density); docs/references.md §4.3";
     r.extra["points"] = rows;
     r.extra["grains"] = N;
     r.extra["dem_substeps"] = nsub;
@@ -176,5 +176,5 @@ validation::Result run() {
 }
 
 BRIDGELB_VALIDATION("ergun-fluidised",
-                    "free grains, velocity inlet: pressure drop levels off at the bed weight (REFERENCE.md §4.3)", run);
+                    "free grains, velocity inlet: pressure drop levels off at the bed weight (docs/references.md §4.3)", run);
 }  // namespace

@@ -2,7 +2,7 @@
 // void fractions ε = 0.6–0.95, with the mixture-hydrostatic mean pressure gradient so that the
 // box as a whole does not accelerate. The steady superficial slip U_s = ε |<u_f> − <v>| is
 // fitted to U_s/u_t = ε^n; n must be within 5% of the Di Felice-implied column of
-// REFERENCE.md §4.4 (glass, 2500 kg/m³, in water). Grains do not collide here (free grains
+// docs/references.md §4.4 (glass, 2500 kg/m³, in water). Grains do not collide here (free grains
 // integrated with the coupling's implicit drag): the test is about the drag/void-fraction
 // coupling, and the DEM has no periodic contacts.
 //
@@ -136,7 +136,7 @@ validation::Result run() {
         pts.open(dir + "/unresolved-hindered.csv");
         pts << "d_mm,eps,us_over_ut,us_over_ut_difelice\n";
     }
-    // REFERENCE.md §4.4, glass in water: d_mm, n_DiFelice_implied.
+    // docs/references.md §4.4, glass in water: d_mm, n_DiFelice_implied.
     const double cases[][2] = {{0.1, 4.373}, {0.2, 3.911}, {0.5, 3.051}};
     const double epss[] = {0.6, 0.7, 0.8, 0.9, 0.95};
     double worst = 0;
@@ -173,7 +173,7 @@ validation::Result run() {
         "largest relative deviation of the Richardson-Zaki exponent n (d = 0.1, 0.2, 0.5 mm)";
     r.value = worst, r.reference = 0, r.rel_error = worst, r.tolerance = 0.05;
     r.pass = worst <= r.tolerance;
-    r.source = "Richardson & Zaki (1954); Di Felice-implied n, REFERENCE.md §4.4";
+    r.source = "Richardson & Zaki (1954); Di Felice-implied n, docs/references.md §4.4";
     r.extra["cases"] = rows;
     return r;
 }

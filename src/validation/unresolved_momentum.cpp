@@ -67,7 +67,7 @@ validation::Result run() {
     }
     auto r = validation::compare("momentum-balance-unresolved",
                                  "max over 1000 steps of |P_fluid + P_grains - P_0| / sum m|v_0|", worst, 0, 1e-10,
-                                 "exact exchange (DESIGN §6); reference study Eqs. 14-15");
+                                 "exact exchange (docs/design.md §6); reference study Eqs. 14-15");
     r.rel_error = worst;
     r.pass = worst <= 1e-10;
     r.extra["grains"] = sys.particles().size();

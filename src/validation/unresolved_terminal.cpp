@@ -1,6 +1,6 @@
 // terminal-unresolved: one grain settling at ε → 1 in a periodic box of fluid, through the full
 // coupled path (porous fluid, kernel, implicit drag, dem::System in SI). Its terminal slip
-// must match the Di Felice prediction (REFERENCE.md §4.2: quartz in water) within 2%.
+// must match the Di Felice prediction (docs/references.md §4.2: quartz in water) within 2%.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@ struct Terminal {
     int steps;
 };
 
-// Quartz (2650 kg/m³) in water (1000 kg/m³, 1e-3 Pa s), g = 9.81 (REFERENCE.md §4.2).
+// Quartz (2650 kg/m³) in water (1000 kg/m³, 1e-3 Pa s), g = 9.81 (docs/references.md §4.2).
 Terminal settle(double d, double table, double cells_per_d, double width_cells, int nbox, std::ofstream* csv) {
     const double rho_p = 2650, rho_f = 1000, mu = 1e-3, g = 9.81;
     const double ut = unresolved::settling_slip(unresolved::DragLaw::DiFelice, d, rho_p, rho_f, mu, g);
@@ -80,7 +80,7 @@ validation::Result run() {
         csv.open(dir + "/unresolved-terminal.csv");
         csv << "d_mm,t_s,slip_over_ut,v_z\n";
     }
-    // d (m) and the Di Felice column of REFERENCE.md §4.2 (m/s).
+    // d (m) and the Di Felice column of docs/references.md §4.2 (m/s).
     const double cases[][2] = {{0.1e-3, 0.00755}, {0.2e-3, 0.02285}, {0.5e-3, 0.07289}};
     const double cells_per_d = std::getenv("BRIDGELB_UNRES_CPD") ? std::atof(std::getenv("BRIDGELB_UNRES_CPD")) : 10.0;
     const double width = std::getenv("BRIDGELB_UNRES_W") ? std::atof(std::getenv("BRIDGELB_UNRES_W")) : 3.0;
@@ -101,7 +101,7 @@ validation::Result run() {
     r.quantity = "largest relative deviation of the terminal slip from Di Felice (d = 0.1, 0.2, 0.5 mm)";
     r.value = worst, r.reference = 0, r.rel_error = worst, r.tolerance = 0.02;
     r.pass = worst <= r.tolerance;
-    r.source = "Di Felice (1994) at eps = 1; REFERENCE.md §4.2 (quartz in water)";
+    r.source = "Di Felice (1994) at eps = 1; docs/references.md §4.2 (quartz in water)";
     r.extra["cases"] = rows;
     r.extra["cells_per_diameter"] = 1.0 / cells_per_d;
     r.extra["kernel_width_cells"] = width;

@@ -52,7 +52,7 @@ void build_bed(System& s, std::uint64_t seed, std::size_t n, RollingLaw rolling 
 }  // namespace
 
 TEST(DemCombine, LiggghtsEffectiveModuli) {
-    // Y* = 1/[(1−ν_i²)/Y_i + (1−ν_j²)/Y_j]; G* = 1/[2(2−ν_i)(1+ν_i)/Y_i + …] (REFERENCE §5.2).
+    // Y* = 1/[(1−ν_i²)/Y_i + (1−ν_j²)/Y_j]; G* = 1/[2(2−ν_i)(1+ν_i)/Y_i + …] (docs/references.md §5.2).
     EXPECT_NEAR(y_star(1e7, 0.3, 1e7, 0.3), 1e7 / (2 * 0.91), 1e-6);
     EXPECT_NEAR(g_star(1e7, 0.3, 1e7, 0.3), 1e7 / (4 * 1.7 * 1.3), 1e-6);
     EXPECT_NEAR(y_star(1e7, 0.3, 1e9, 0.2), 1.0 / (0.91 / 1e7 + 0.96 / 1e9), 1e-6);
@@ -83,7 +83,7 @@ TEST(DemSpecies, BadValuesAreRefused) {
 }
 
 TEST(DemTimeStep, RefusesAboveFifthOfRayleighTime) {
-    // REFERENCE §5.2 example row: Y = 1e7, ν = 0.3, R = 1 mm, ρ = 2500 → t_R = 8.6540e-5 s.
+    // docs/references.md §5.2 example row: Y = 1e7, ν = 0.3, R = 1 mm, ρ = 2500 → t_R = 8.6540e-5 s.
     System s;
     Species g = grain();
     g.density = 2500;

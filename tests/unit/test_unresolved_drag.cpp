@@ -18,7 +18,7 @@
 using namespace bridgelb;
 using namespace bridgelb::unresolved;
 
-// ../shared/reference/REFERENCE.md §4.1 (derived from Di Felice 1994, IJMF 20:153):
+// docs/references.md §4.1 (derived from Di Felice 1994, IJMF 20:153):
 // Re_p, chi, eps^-chi at eps = 0.4, 0.5, 0.6, 0.8, 0.9.
 struct ChiRow {
     double re, chi, f[5];
@@ -54,7 +54,7 @@ TEST(UnresolvedDrag, DiFeliceForceIsEq8) {
 }
 
 TEST(UnresolvedDrag, CdMatchesReferenceSingleSphereTable) {
-    // REFERENCE.md §4.2: Re, Cd_SchillerNaumann, Cd_DiFelice(Dallavalle).
+    // docs/references.md §4.2: Re, Cd_SchillerNaumann, Cd_DiFelice(Dallavalle).
     const double t[][3] = {{0.1, 247.4012, 249.9224}, {1, 27.6, 29.4849}, {10, 4.1511, 4.6134},
                            {100, 1.0917, 1.2321}, {500, 0.5627, 0.7135}};
     for (auto& r : t) {
@@ -65,7 +65,7 @@ TEST(UnresolvedDrag, CdMatchesReferenceSingleSphereTable) {
 
 TEST(UnresolvedDrag, GidaspowGivesErgunInAFixedBed) {
     // Fluid balance in a uniform bed: -dp/dx = n f / ε with n = (1-ε)/V_p and interstitial
-    // slip U/ε must equal Ergun (REFERENCE.md §4.3: U = 0.01 m/s → 115.0906 Pa over 0.0156 m).
+    // slip U/ε must equal Ergun (docs/references.md §4.3: U = 0.01 m/s → 115.0906 Pa over 0.0156 m).
     const double d = 1e-3, eps = 0.451335, mu = 1.5e-3, rho = 10, U = 0.01, L = 0.0156;
     const double vp = std::numbers::pi / 6 * d * d * d;
     const double b = gidaspow::coefficient(d, eps, U / eps, rho, mu);
@@ -180,7 +180,7 @@ TEST(UnresolvedCoupling, GrainsGainWhatTheFluidLoses) {
 #include "bridgelb/unresolved/settling.hpp"
 
 TEST(UnresolvedSettling, TerminalVelocitiesOfReferenceTable) {
-    // REFERENCE.md §4.2: quartz (2650) in water (1000, 1e-3 Pa s), g = 9.81:
+    // docs/references.md §4.2: quartz (2650) in water (1000, 1e-3 Pa s), g = 9.81:
     // d_mm, u_t Schiller–Naumann, u_t Di Felice (m/s).
     const double t[][3] = {{0.1, 0.00797, 0.00755}, {0.2, 0.02480, 0.02285}, {0.5, 0.07845, 0.07289},
                            {1.0, 0.15510, 0.14230}, {2.0, 0.28347, 0.24538}};
@@ -192,7 +192,7 @@ TEST(UnresolvedSettling, TerminalVelocitiesOfReferenceTable) {
 }
 
 TEST(UnresolvedSettling, DiFeliceImpliedRichardsonZakiExponent) {
-    // REFERENCE.md §4.4, glass (2500) in water: d_mm, n_DiFelice_implied (fit over ε = 0.6–0.95).
+    // docs/references.md §4.4, glass (2500) in water: d_mm, n_DiFelice_implied (fit over ε = 0.6–0.95).
     const double t[][2] = {{0.02, 4.668}, {0.1, 4.373}, {0.5, 3.051}, {2, 2.492}};
     for (auto& r : t) {
         const double d = r[0] * 1e-3;
@@ -206,7 +206,7 @@ TEST(UnresolvedSettling, DiFeliceImpliedRichardsonZakiExponent) {
         }
         const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
         // Our least-squares fit of the balance at ε = 0.60, 0.65, …, 0.95 gives 4.441 (0.1 mm) and
-        // 3.133 (0.5 mm): +1.6% and +2.7% above the REFERENCE column, whose fit points/weights are
+        // 3.133 (0.5 mm): +1.6% and +2.7% above the docs/references.md §4.4 column, whose fit points/weights are
         // not stated. Checked here at the 5% the hindered-settling case uses (not tighter, see
         // docs/validation/unresolved.md).
         EXPECT_NEAR(slope, r[1], 0.05 * r[1]) << r[0];

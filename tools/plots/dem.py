@@ -53,7 +53,7 @@ for ax, law in zip(axes, ["hooke", "hertz"]):
     ax.plot([0, 1], [0, 1], "k:", lw=0.8)
     ax.set_xlabel("input restitution e")
     ax.set_ylabel("measured restitution")
-    ax.set_title(f"{law}: + = reference (REFERENCE §5.1/5.2)")
+    ax.set_title(f"{law}: + = reference (docs/references.md §5.1/5.2)")
     ax.legend(fontsize=8)
 save(fig, "dem-restitution.png")
 

@@ -27,7 +27,7 @@ def main(src, dst):
         t = load(os.path.join(src, "unresolved-difelice-chi-table.csv"))
         fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
         ax[0].semilogx(c["re"], c["chi"], "-", label="bridgelb")
-        ax[0].semilogx(t["re"], t["chi_ref"], "o", mfc="none", label="REFERENCE §4.1")
+        ax[0].semilogx(t["re"], t["chi_ref"], "o", mfc="none", label="docs/references.md §4.1")
         ax[0].set_xlabel("Re_p"), ax[0].set_ylabel("χ"), ax[0].legend()
         for k, lab in (("eps_04", "ε=0.4"), ("eps_06", "ε=0.6"), ("eps_09", "ε=0.9")):
             ax[1].semilogx(c["re"], c[k], "-", label=lab)

@@ -1,6 +1,6 @@
 #pragma once
 // Driver of the coupled modes (simulation.mode = "resolved" | "unresolved"): mud and grains in
-// the case's geometry. Per fluid step (DESIGN §2):
+// the case's geometry. Per fluid step (docs/design.md §2):
 //   coupler.before_fluid → fluid step (viscosity policy) → hydrodynamic loads →
 //   DEM substeps with the loads, buoyancy and virtual mass held fixed →
 //   grains through an open face removed (counted per face) → grains injected at the inlet,

@@ -1,7 +1,7 @@
 #pragma once
 // The one registry of contact laws, keyed by their case-file names (as LAMMPS's granular
 // sub-models are). A species pair picks one law per family; the force kernel is a template
-// instantiated once per combination (see force_kernel.hpp), chosen through LawSet::index().
+// instantiated once per combination (Kernel in src/dem/system.cpp), chosen through LawSet::index().
 #include <string>
 #include <vector>
 

@@ -6,7 +6,7 @@
 //   γ_n = −2√(5/6) β √(S_n m*), γ_t = −2√(5/6) β √(S_t m*),  β = ln e/√(ln²e + π²),
 //   F_n = k_n δ − γ_n v_n  (v_n < 0 approaching).
 // With the force unclipped this restores the input e exactly, independently of the impact
-// velocity (REFERENCE §5.2).
+// velocity (docs/references.md §5.2).
 #include "bridgelb/dem/contact.hpp"
 
 namespace bridgelb::dem {

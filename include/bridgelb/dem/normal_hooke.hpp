@@ -1,7 +1,7 @@
 #pragma once
 // Normal law `hooke`: linear spring-dashpot (Cundall & Strack 1979, Géotechnique 29:47) with
 // damping from the restitution coefficient, as in LIGGGHTS `normal_model_hooke.h`:
-//   F_n = k_n δ − γ_n v_n,  γ_n = √(4 m* k_n ln²e/(ln²e + π²))   (REFERENCE §5.1),
+//   F_n = k_n δ − γ_n v_n,  γ_n = √(4 m* k_n ln²e/(ln²e + π²))   (docs/references.md §5.1),
 // so e = exp(−πζ/√(1−ζ²)) and t_c = π/√(k_n/m* − γ_n²/(4m*²)) exactly.
 // k_n is given, or taken from Young's modulus at a characteristic impact velocity V:
 //   k_n = 16/15 √R* Y* (15 m* V²/(16 √R* Y*))^{1/5},

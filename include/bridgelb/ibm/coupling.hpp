@@ -1,5 +1,5 @@
 #pragma once
-// Resolved-particle coupling of one fluid step (DESIGN §2, steps 1 and 3):
+// Resolved-particle coupling of one fluid step (docs/design.md §2, steps 1 and 3):
 //   before_fluid(): multi-direct forcing (forcing.hpp) writes the IB force for the coming step;
 //   after_fluid():  hydrodynamic force and torque on each particle,
 //       F_h = −Σ_m F_m ΔV_m + (I^n − I^{n−1})/Δt,   T_h = −Σ_m r_m × F_m ΔV_m + (L^n − L^{n−1})/Δt,

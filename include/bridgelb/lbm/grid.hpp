@@ -1,5 +1,5 @@
 #pragma once
-// Storage layout of the lattice (DESIGN §3): structure of arrays, f[q][z][y][x], with a
+// Storage layout of the lattice (docs/design.md §3): structure of arrays, f[q][z][y][x], with a
 // one-cell ghost layer on every side. Every cell address in the code goes through
 // Grid::index(), so the padding below can change without touching any kernel.
 //

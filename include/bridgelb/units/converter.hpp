@@ -19,7 +19,7 @@ struct ConverterInput {
     double target_lattice_velocity = 0;  ///< > 0: choose dt from u_lat = U dt/dx
 };
 
-/// Stability limits the converter enforces (documented in docs/theory/units.md).
+/// Stability limits the converter enforces (documented in docs/theory.md, "Units").
 struct Limits {
     double max_mach = 0.1;  ///< Ma = u_lat/c_s
     double tau_min = 0.505;

@@ -1,5 +1,5 @@
 #pragma once
-// One coupled step of the unresolved mode (DESIGN §2, "one time step of the coupled run"):
+// One coupled step of the unresolved mode (docs/design.md §2, "one time step of the coupled run"):
 // coupling.before_fluid → porous fluid step → coupling.after_fluid → dem.advance(n_sub) with
 // the hydrodynamic loads held fixed. The DEM lives in SI, the fluid in lattice units; this is
 // the one place that converts between them for the unresolved mode (through units::Converter).

@@ -1,5 +1,5 @@
 #pragma once
-// Unresolved CFD-DEM exchange in lattice units (DESIGN §6; the reference study's Eqs. 7–15,
+// Unresolved CFD-DEM exchange in lattice units (docs/design.md §6; the reference study's Eqs. 7–15,
 // after Zhou et al. 2010, J. Fluid Mech. 661:482, "model B" form of Eq. 14).
 //
 // Per step, before the fluid:

@@ -1,5 +1,5 @@
 #pragma once
-// The table of drag laws, keyed by their case-file names (DESIGN §2: models chosen at run time
+// The table of drag laws, keyed by their case-file names (docs/design.md §2: models chosen at run time
 // by name). Each law lives in its own header with its paper:
 //   di-felice        drag_di_felice.hpp        (default; the reference study's Eqs. 8–10)
 //   schiller-naumann drag_schiller_naumann.hpp (isolated sphere, no voidage function)

@@ -1,5 +1,5 @@
 #pragma once
-// Steady settling predicted by a drag law (REFERENCE.md §4.2 and §4.4): a grain of diameter d,
+// Steady settling predicted by a drag law (docs/references.md §4.2 and §4.4): a grain of diameter d,
 // density ρ_p in a homogeneous suspension of void fraction ε settles when the drag balances
 // its weight less the mixture-hydrostatic pressure-gradient force,
 //   β(w) w = ε (ρ_p − ρ_f) g V_p,   V_p = π d³/6,

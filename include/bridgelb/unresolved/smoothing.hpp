@@ -1,5 +1,5 @@
 #pragma once
-// Smoothing kernel that maps a grain onto the lattice cells around it (DESIGN §6). Used for
+// Smoothing kernel that maps a grain onto the lattice cells around it (docs/design.md §6). Used for
 // the void fraction (particle volume spread over cells), for interpolating fluid quantities
 // to the grain, and for spreading the reaction force back (the reference study's Eq. 15),
 // always with the same weights, so what the grains gain the fluid loses.

@@ -13,3 +13,9 @@ add_test(NAME docs.user_guide_in_step
          COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DGUIDE=${CMAKE_SOURCE_DIR}/docs/user-guide.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_user_guide.cmake)
 set_tests_properties(docs.user_guide_in_step PROPERTIES LABELS docs)
+
+# The repository stands alone: Markdown links resolve, cited repository paths exist, nothing
+# cites the design notes or reference sheet that lived outside it (tools/check_docs.py).
+add_test(NAME docs.standalone
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_docs.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.standalone PROPERTIES LABELS docs)

@@ -448,7 +448,11 @@ void Fluid<Real>::finalise() {
                 if (solid(c)) continue;
                 int gpos[3] = {c[0], c[1], c[2]};
                 gpos[a] = (f % 2 == 0) ? -1 : n[a];
+                int b2[3] = {c[0], c[1], c[2]};
+                b2[a] += (f % 2 == 0) ? 1 : -1;
+                const bool has_next = b2[a] >= 0 && b2[a] < n[a] && !solid(b2);
                 face_cells_[f].push_back({g_.index(gpos[0], gpos[1], gpos[2]), g_.index(c[0], c[1], c[2]),
+                                          has_next ? g_.index(b2[0], b2[1], b2[2]) : g_.index(c[0], c[1], c[2]),
                                           std::int64_t(va) + std::int64_t(n[ta]) * vb});
             }
     }
@@ -484,6 +488,15 @@ void Fluid<Real>::apply_boundaries() {
             if (vel) {
                 for (int a = 0; a < 3; ++a)
                     u_g[a] = fc.profile.empty() ? fc.u[a] : fc.profile[3 * c.prof + a];
+                // The ghost's density extrapolated linearly from the two cells behind the face
+                // (zero gradient where there is one): behind a resistance (a Darcy bed, a
+                // clogged mouth) the pressure gradient per cell is large against the velocity,
+                // and the zero-gradient density let 2–6 % of the imposed flux go missing.
+                if (c.next != c.inner) {
+                    double rho_n = 0;
+                    for (int q = 0; q < Q; ++q) rho_n += double(s[slot(q, c.next)]);
+                    rho_g = 2.0 * rho_b - rho_n;
+                }
             } else {
                 rho_g = fc.rho;
             }

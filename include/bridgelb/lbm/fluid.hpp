@@ -268,6 +268,7 @@ private:
     };
     struct FaceCell {
         std::int64_t ghost, inner;  // padded indices
+        std::int64_t next;          // padded index of the cell behind `inner` (inward), or inner
         std::int64_t prof;          // index into the face profile (cells), or −1
     };
 

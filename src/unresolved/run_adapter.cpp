@@ -36,8 +36,9 @@ public:
             grav_[a] = conv_.to_lattice_acceleration(g[a]);
             body[a] -= gradp_[a];
         }
+        // Not initialised again: make_fluid left the mud at rest with no force, which is what the
+        // first step sees once the coupling adds ρ_f ε g to the −∇P̄ above (they cancel at ε = 1).
         fl.set_body_force(body);
-        fl.initialise(1.0, {0, 0, 0});
         mass0_ = fl.total_mass();
     }
 

@@ -105,3 +105,41 @@ TEST(PorousFluid, PeriodicFaceNeedsPeriodicOpposite) {
     fl.initialise(1.0, {0, 0, 0});
     EXPECT_THROW(fl.step(), InputError);
 }
+
+#include "bridgelb/rheology/lattice.hpp"
+
+TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
+    // ε = 1, K = 0: the porous formulation is the plain lattice Boltzmann equation, so the
+    // unresolved mode with no grains steps the fluid mode's flow (to round-off), with pressure
+    // faces, solid cells and a local (power-law) viscosity.
+    auto make = [](bool porous) {
+        lbm::Fluid<> fl(6, 12, 5);
+        fl.set_viscosity(0.1);
+        fl.set_face(lbm::y_lo, lbm::FaceCondition::pressure(1.002));
+        fl.set_face(lbm::y_hi, lbm::FaceCondition::pressure(1.0));
+        fl.set_face(lbm::z_lo, lbm::FaceCondition::wall()), fl.set_face(lbm::z_hi, lbm::FaceCondition::wall());
+        for (int x = 2; x < 4; ++x) fl.set_solid(x, 6, 2);
+        // interpolated (Bouzidi) links on the obstacle's faces towards ±y
+        std::vector<lbm::WallLink> links;
+        for (int x = 2; x < 4; ++x) links.push_back({x, 5, 2, 3, 0.3}), links.push_back({x, 7, 2, 4, 0.7});
+        fl.set_wall_links(links);
+        if (porous) fl.enable_porous();
+        fl.initialise(1.0, {0, 0, 0});
+        fl.reset_local_viscosity(0.1);
+        return fl;
+    };
+    auto a = make(false), b = make(true);
+    rheology::LatticeViscosity<rheology::PowerLaw> visc{{0.05, 0.5}, rheology::nu_of_tau(0.51), rheology::nu_of_tau(5.0), 1e-12};
+    for (int s = 0; s < 400; ++s) a.step(visc), b.step(visc);
+    double worst = 0, scale = 0;
+    for (int z = 0; z < 5; ++z)
+        for (int y = 0; y < 12; ++y)
+            for (int x = 0; x < 6; ++x) {
+                if (!a.is_fluid(x, y, z)) continue;
+                const auto ua = a.velocity(x, y, z), ub = b.velocity(x, y, z);
+                for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(ua[k] - ub[k])), scale = std::max(scale, std::abs(ua[k]));
+            }
+    EXPECT_GT(scale, 1e-5);
+    EXPECT_LT(worst, 1e-12 * scale);
+    EXPECT_NEAR(a.volume_flux(1, 11), b.volume_flux(1, 11), 1e-12 * std::abs(a.volume_flux(1, 11)));
+}

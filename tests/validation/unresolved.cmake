@@ -5,3 +5,8 @@
 bridgelb_add_validation(difelice-chi TIMEOUT 30)
 bridgelb_add_validation(momentum-balance-unresolved TIMEOUT 120)
 bridgelb_add_validation(ergun TIMEOUT 120)
+# One fluid for every mode (issue 14): the unresolved mode's fluid against analytic slot flows,
+# and the three modes' clean-mud loss rate on the mouth geometry (equal to 1e-10; ~30 s).
+bridgelb_add_validation(unresolved-powerlaw-slot TIMEOUT 60)
+bridgelb_add_validation(unresolved-brinkman-slot TIMEOUT 60)
+bridgelb_add_validation(modes-same-clean-flow TIMEOUT 240)

@@ -143,3 +143,16 @@ TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
     EXPECT_LT(worst, 1e-12 * scale);
     EXPECT_NEAR(a.volume_flux(1, 11), b.volume_flux(1, 11), 1e-12 * std::abs(a.volume_flux(1, 11)));
 }
+
+#include "bridgelb/lbm/simd.hpp"
+
+TEST(Simd, StoreXyzInvertsLoadXyz) {
+    // The porous kernel writes U with store_xyz and the coupling's force is read with load_xyz.
+    double in[24], out[24];
+    for (int k = 0; k < 24; ++k) in[k] = 0.5 + k, out[k] = -1;
+    lbm::simd::vec8 x, y, z;
+    lbm::simd::load_xyz(in, x, y, z);
+    for (int j = 0; j < 8; ++j) EXPECT_EQ(x[j], in[3 * j]), EXPECT_EQ(y[j], in[3 * j + 1]), EXPECT_EQ(z[j], in[3 * j + 2]);
+    lbm::simd::store_xyz(out, x, y, z);
+    for (int k = 0; k < 24; ++k) EXPECT_EQ(out[k], in[k]) << k;
+}

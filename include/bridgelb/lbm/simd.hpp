@@ -82,6 +82,27 @@ inline void load_xyz(const double* p, vec8& x, vec8& y, vec8& z) {
 #endif
 }
 
+/// The inverse of load_xyz: three vectors stored as eight (x, y, z) triples at p (24
+/// contiguous doubles, any alignment), with six two-source permutes and three stores.
+inline void store_xyz(double* p, vec8 x, vec8 y, vec8 z) {
+#if defined(__clang__)
+    const vec8 t1 = __builtin_shufflevector(x, y, 0, 8, 0, 1, 9, 0, 2, 10);
+    const vec8 t2 = __builtin_shufflevector(x, y, 0, 3, 11, 0, 4, 12, 0, 5);
+    const vec8 t3 = __builtin_shufflevector(x, y, 13, 0, 6, 14, 0, 7, 15, 0);
+    store(p, __builtin_shufflevector(t1, z, 0, 1, 8, 3, 4, 9, 6, 7));
+    store(p + 8, __builtin_shufflevector(t2, z, 10, 1, 2, 11, 4, 5, 12, 7));
+    store(p + 16, __builtin_shufflevector(t3, z, 0, 13, 2, 3, 14, 5, 6, 15));
+#else
+    using idx = long long __attribute__((vector_size(64)));
+    const vec8 t1 = __builtin_shuffle(x, y, idx{0, 8, 0, 1, 9, 0, 2, 10});
+    const vec8 t2 = __builtin_shuffle(x, y, idx{0, 3, 11, 0, 4, 12, 0, 5});
+    const vec8 t3 = __builtin_shuffle(x, y, idx{13, 0, 6, 14, 0, 7, 15, 0});
+    store(p, __builtin_shuffle(t1, z, idx{0, 1, 8, 3, 4, 9, 6, 7}));
+    store(p + 8, __builtin_shuffle(t2, z, idx{10, 1, 2, 11, 4, 5, 12, 7}));
+    store(p + 16, __builtin_shuffle(t3, z, idx{0, 13, 2, 3, 14, 5, 6, 15}));
+#endif
+}
+
 /// Number of true lanes of a comparison.
 inline int count(mask8 m) {
     int n = 0;

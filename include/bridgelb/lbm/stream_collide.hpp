@@ -263,8 +263,7 @@ StepStats Fluid<Real>::kernel(const Visc& visc) {
         if constexpr (kPorous) {
             detail::prepare<true>(f, Fx, Fy, Fz, c, load(peps + l), load(pK + l));
             if constexpr (kBlock) {
-                for (int j = 0; j < 8; ++j)
-                    pU[3 * (l + j)] = c.ux[j], pU[3 * (l + j) + 1] = c.uy[j], pU[3 * (l + j) + 2] = c.uz[j];
+                simd::store_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
             } else {
                 pU[3 * l] = c.ux, pU[3 * l + 1] = c.uy, pU[3 * l + 2] = c.uz;
             }

@@ -50,8 +50,8 @@ lbm::Fluid<> make_slot(int H, double nu) {
 // Steps as the unresolved coupler does (coupling, fluid step with the policy, coupling) until
 // the flux changes by less than tol per 1000 steps; returns the flux Σ U_x over the section.
 template <class Step>
-double run_steady(lbm::Fluid<>& fl, const Step& step, double tol, long long max_steps, long long& steps,
-                  bool& converged) {
+double run_steady(lbm::Fluid<>& fl, const Step& step, double tol, long long max_steps,
+                  long long& steps, bool& converged) {
     unresolved::Coupling cpl;
     std::vector<Vec3> none;
     const unresolved::GrainsView no_grains{none, none, {}, {}, {}, {}};
@@ -108,14 +108,21 @@ validation::Result powerlaw_slot() {
         fl.reset_local_viscosity(nu_wall);
         long long steps = 0;
         bool converged = false;
-        const double q = run_steady(fl, [&](lbm::Fluid<>& f) { f.step(visc); }, 1e-11, 2000000, steps, converged);
+        const double q = run_steady(
+            fl, [&](lbm::Fluid<>& f) { f.step(visc); }, 1e-11, 2000000, steps, converged);
         const double qa = 2 * n / (2 * n + 1) * std::pow(G / K, 1 / n) * std::pow(h, 2 + 1 / n);
         err[k] = std::isfinite(q) ? std::abs(q - qa) / qa : INFINITY;
         converged_all = converged_all && converged;
-        rows.push_back({{"cells_across", H}, {"flux", q}, {"flux_analytic", qa}, {"rel_error", err[k]},
-                        {"steps", steps}, {"converged", converged}});
+        rows.push_back({{"cells_across", H},
+                        {"flux", q},
+                        {"flux_analytic", qa},
+                        {"rel_error", err[k]},
+                        {"steps", steps},
+                        {"converged", converged}});
         if (csv) csv << fmt::format("{},{:.9g},{:.9g},{:.6g}\n", H, q, qa, err[k]);
-        fmt::print(stderr, "unresolved-powerlaw-slot: {} cells across, flux {:.6g} vs {:.6g} ({:+.3f} %), {} steps\n",
+        fmt::print(stderr,
+                   "unresolved-powerlaw-slot: {} cells across, flux {:.6g} vs {:.6g} ({:+.3f} %), "
+                   "{} steps\n",
                    H, q, qa, 100 * (q / qa - 1), steps);
     }
     const double order = std::log(err[1] / err[3]) / std::log(4.0);
@@ -123,12 +130,17 @@ validation::Result powerlaw_slot() {
     const bool pass = converged_all && err[3] <= tol && order >= min_order;
     validation::Result r;
     r.name = "unresolved-powerlaw-slot";
-    r.quantity = "slot flux of the §3.1 power-law mud (n = 0.477), unresolved mode, eps = 1: relative error at 16 "
-                 "cells across (tolerance 1 %) and observed order from 4, 8, 16 cells (>= 1.8); 2, 4, 8 cells reported";
+    r.quantity =
+        "slot flux of the §3.1 power-law mud (n = 0.477), unresolved mode, eps = 1: relative error "
+        "at 16 "
+        "cells across (tolerance 1 %) and observed order from 4, 8, 16 cells (>= 1.8); 2, 4, 8 "
+        "cells reported";
     r.value = err[3], r.reference = 0, r.rel_error = err[3], r.tolerance = tol;
     r.pass = pass;
-    r.source = "power-law slit flux 2n/(2n+1) (G/K)^(1/n) h^(2+1/n): docs/references.md §3.1 (Bird, Stewart & "
-               "Lightfoot 2002; Chhabra & Richardson 2008); mud: Lee et al. 2022 §3.1 Fann readings";
+    r.source =
+        "power-law slit flux 2n/(2n+1) (G/K)^(1/n) h^(2+1/n): docs/references.md §3.1 (Bird, "
+        "Stewart & "
+        "Lightfoot 2002; Chhabra & Richardson 2008); mud: Lee et al. 2022 §3.1 Fann readings";
     r.extra["n"] = n;
     r.extra["K_fitted_Pa_s_n"] = std::get<rheology::PowerLaw>(fit.fitted).K;
     r.extra["by_resolution"] = rows;
@@ -155,7 +167,7 @@ BrinkmanRun brinkman(int H) {
     const double eps = 0.5, nu = rheology::nu_of_tau(0.8);
     const double lambda = 8.0 / H;  // the same λH at every H: a boundary layer of H/8 cells
     const double K = lambda * lambda * eps * nu;  // ρ = 1
-    const double G = 1e-3 * K / eps;  // core velocity Gε/K = 1e-3
+    const double G = 1e-3 * K / eps;              // core velocity Gε/K = 1e-3
     auto fl = make_slot(H, nu);
     std::fill(fl.void_fraction().begin(), fl.void_fraction().end(), eps);
     fl.set_body_force({G, 0, 0});
@@ -185,25 +197,29 @@ validation::Result brinkman_slot() {
     const BrinkmanRun a = brinkman(16), b = brinkman(32);
     const double order = std::log(a.err / b.err) / std::log(2.0);
     const double tol = 0.01, min_order = 1.5;
-    auto r = validation::compare("unresolved-brinkman-slot",
-                                 "slot flux through a uniform porous medium (eps = 0.5, implicit drag K, lambda H = 8), "
-                                 "H = 32 cells, against the Brinkman solution; observed order from H = 16, 32",
-                                 b.q, b.qa, tol,
-                                 "Brinkman (1949), Appl. Sci. Res. A1:27; Guo & Zhao (2002), Phys. Rev. E 66:036304");
+    auto r = validation::compare(
+        "unresolved-brinkman-slot",
+        "slot flux through a uniform porous medium (eps = 0.5, implicit drag K, lambda H = 8), "
+        "H = 32 cells, against the Brinkman solution; observed order from H = 16, 32",
+        b.q, b.qa, tol,
+        "Brinkman (1949), Appl. Sci. Res. A1:27; Guo & Zhao (2002), Phys. Rev. E 66:036304");
     r.pass = r.pass && a.converged && b.converged && order >= min_order;
     r.extra["flux_error_H16"] = a.err;
     r.extra["flux_error_H32"] = b.err;
     r.extra["observed_order"] = order;
     r.extra["order_min"] = min_order;
     r.extra["steps"] = {a.steps, b.steps};
-    fmt::print(stderr, "unresolved-brinkman-slot: H = 16 error {:.3e}, H = 32 error {:.3e}, order {:.2f}\n", a.err,
-               b.err, order);
+    fmt::print(stderr,
+               "unresolved-brinkman-slot: H = 16 error {:.3e}, H = 32 error {:.3e}, order {:.2f}\n",
+               a.err, b.err, order);
     return r;
 }
 
-BRIDGELB_VALIDATION("unresolved-powerlaw-slot",
-                    "the study's power-law mud through a slot 2/4/8 cells across in the unresolved mode's fluid",
-                    powerlaw_slot);
+BRIDGELB_VALIDATION(
+    "unresolved-powerlaw-slot",
+    "the study's power-law mud through a slot 2/4/8 cells across in the unresolved mode's fluid",
+    powerlaw_slot);
 BRIDGELB_VALIDATION("unresolved-brinkman-slot",
-                    "uniform porous medium with implicit drag in a slot vs the Brinkman solution", brinkman_slot);
+                    "uniform porous medium with implicit drag in a slot vs the Brinkman solution",
+                    brinkman_slot);
 }  // namespace

@@ -48,7 +48,8 @@ TEST(PorousFluid, VelocityInletCarriesItsFluxThroughEveryPlane) {
     EXPECT_NEAR(c.fl.volume_flux(2, 0), q0, 5e-3 * q0);  // the imposed velocity, at the first cell
     const double m0 = mean_density(c.fl, 0) * c.fl.volume_flux(2, 0);
     for (int z = 1; z < c.nz; ++z)
-        EXPECT_NEAR(mean_density(c.fl, z) * c.fl.volume_flux(2, z), m0, 1e-6 * m0) << "plane z = " << z;
+        EXPECT_NEAR(mean_density(c.fl, z) * c.fl.volume_flux(2, z), m0, 1e-6 * m0)
+            << "plane z = " << z;
 }
 
 TEST(PorousFluid, PressureDropOfADarcyColumn) {
@@ -57,7 +58,8 @@ TEST(PorousFluid, PressureDropOfADarcyColumn) {
     const int z0 = 4, z1 = c.nz - 5;
     const double slope = (mean_density(c.fl, z0) - mean_density(c.fl, z1)) / double(z1 - z0);
     double Umean = 0;
-    for (int z = z0; z <= z1; ++z) Umean += c.fl.volume_flux(2, z) / (c.n * c.n) / double(z1 - z0 + 1);
+    for (int z = z0; z <= z1; ++z)
+        Umean += c.fl.volume_flux(2, z) / (c.n * c.n) / double(z1 - z0 + 1);
     const double expected = 3.0 * c.K * Umean / c.eps;
     EXPECT_NEAR(slope, expected, 1e-2 * expected);
     // the pressure face holds the density of the ghost plane, one cell beyond the last
@@ -76,7 +78,8 @@ TEST(PorousFluid, SolidFlagsBlockFlow) {
         for (int x = 0; x < n; ++x) flags[fl.grid().linear(x, y, nz / 2)] = lbm::kSolid;
     fl.set_flags(flags);
     EXPECT_EQ(fl.fluid_cells(), std::int64_t(n) * n * nz - n * n / 2);
-    fl.set_face(lbm::y_lo, lbm::FaceCondition::wall()), fl.set_face(lbm::y_hi, lbm::FaceCondition::wall());
+    fl.set_face(lbm::y_lo, lbm::FaceCondition::wall()),
+        fl.set_face(lbm::y_hi, lbm::FaceCondition::wall());
     fl.set_face(lbm::z_lo, lbm::FaceCondition::velocity({0, 0, 0.01}));
     fl.set_face(lbm::z_hi, lbm::FaceCondition::pressure(1.0));
     fl.initialise(1.0, {0, 0, 0});
@@ -117,11 +120,13 @@ TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
         fl.set_viscosity(0.1);
         fl.set_face(lbm::y_lo, lbm::FaceCondition::pressure(1.002));
         fl.set_face(lbm::y_hi, lbm::FaceCondition::pressure(1.0));
-        fl.set_face(lbm::z_lo, lbm::FaceCondition::wall()), fl.set_face(lbm::z_hi, lbm::FaceCondition::wall());
+        fl.set_face(lbm::z_lo, lbm::FaceCondition::wall()),
+            fl.set_face(lbm::z_hi, lbm::FaceCondition::wall());
         for (int x = 2; x < 4; ++x) fl.set_solid(x, 6, 2);
         // interpolated (Bouzidi) links on the obstacle's faces towards ±y
         std::vector<lbm::WallLink> links;
-        for (int x = 2; x < 4; ++x) links.push_back({x, 5, 2, 3, 0.3}), links.push_back({x, 7, 2, 4, 0.7});
+        for (int x = 2; x < 4; ++x)
+            links.push_back({x, 5, 2, 3, 0.3}), links.push_back({x, 7, 2, 4, 0.7});
         fl.set_wall_links(links);
         if (porous) fl.enable_porous();
         fl.initialise(1.0, {0, 0, 0});
@@ -129,7 +134,8 @@ TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
         return fl;
     };
     auto a = make(false), b = make(true);
-    rheology::LatticeViscosity<rheology::PowerLaw> visc{{0.05, 0.5}, rheology::nu_of_tau(0.51), rheology::nu_of_tau(5.0), 1e-12};
+    rheology::LatticeViscosity<rheology::PowerLaw> visc{
+        {0.05, 0.5}, rheology::nu_of_tau(0.51), rheology::nu_of_tau(5.0), 1e-12};
     for (int s = 0; s < 400; ++s) a.step(visc), b.step(visc);
     double worst = 0, scale = 0;
     for (int z = 0; z < 5; ++z)
@@ -137,7 +143,9 @@ TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
             for (int x = 0; x < 6; ++x) {
                 if (!a.is_fluid(x, y, z)) continue;
                 const auto ua = a.velocity(x, y, z), ub = b.velocity(x, y, z);
-                for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(ua[k] - ub[k])), scale = std::max(scale, std::abs(ua[k]));
+                for (int k = 0; k < 3; ++k)
+                    worst = std::max(worst, std::abs(ua[k] - ub[k])),
+                    scale = std::max(scale, std::abs(ua[k]));
             }
     EXPECT_GT(scale, 1e-5);
     EXPECT_LT(worst, 1e-12 * scale);
@@ -152,7 +160,8 @@ TEST(Simd, StoreXyzInvertsLoadXyz) {
     for (int k = 0; k < 24; ++k) in[k] = 0.5 + k, out[k] = -1;
     lbm::simd::vec8 x, y, z;
     lbm::simd::load_xyz(in, x, y, z);
-    for (int j = 0; j < 8; ++j) EXPECT_EQ(x[j], in[3 * j]), EXPECT_EQ(y[j], in[3 * j + 1]), EXPECT_EQ(z[j], in[3 * j + 2]);
+    for (int j = 0; j < 8; ++j)
+        EXPECT_EQ(x[j], in[3 * j]), EXPECT_EQ(y[j], in[3 * j + 1]), EXPECT_EQ(z[j], in[3 * j + 2]);
     lbm::simd::store_xyz(out, x, y, z);
     for (int k = 0; k < 24; ++k) EXPECT_EQ(out[k], in[k]) << k;
 }

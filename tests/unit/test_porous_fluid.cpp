@@ -160,8 +160,11 @@ TEST(Simd, StoreXyzInvertsLoadXyz) {
     for (int k = 0; k < 24; ++k) in[k] = 0.5 + k, out[k] = -1;
     lbm::simd::vec8 x, y, z;
     lbm::simd::load_xyz(in, x, y, z);
-    for (int j = 0; j < 8; ++j)
-        EXPECT_EQ(x[j], in[3 * j]), EXPECT_EQ(y[j], in[3 * j + 1]), EXPECT_EQ(z[j], in[3 * j + 2]);
+    for (int j = 0; j < 8; ++j) {
+        EXPECT_EQ(x[j], in[3 * j]);
+        EXPECT_EQ(y[j], in[3 * j + 1]);
+        EXPECT_EQ(z[j], in[3 * j + 2]);
+    }
     lbm::simd::store_xyz(out, x, y, z);
     for (int k = 0; k < 24; ++k) EXPECT_EQ(out[k], in[k]) << k;
 }

@@ -153,6 +153,8 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     touched_.assign(std::size_t(C), 0);
     for (const auto& wk : w_) touched_[wk.cell] = 1;
     gradrho_.resize(3 * std::size_t(C)), lapu_.resize(3 * std::size_t(C));
+    // ρ of the last step in one streaming pass (the stencil reads each cell up to seven times)
+    if (need_p) rho_.resize(std::size_t(C)), fl.fill_density(rho_);
     if (need_p || need_v) {
 #pragma omp parallel for collapse(2) schedule(static)
         for (int z = 0; z < fl.nz(); ++z)
@@ -164,7 +166,7 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
                     for (int a = 0; a < 3; ++a) {
                         const auto p = st.nb(x, y, z, a, +1), m = st.nb(x, y, z, a, -1);
                         if (need_p) {
-                            auto rho = [&](std::int64_t k) { return fl.density_at(k); };
+                            auto rho = [&](std::int64_t k) { return rho_[std::size_t(k)]; };
                             if (p >= 0 && m >= 0) gr[a] = 0.5 * (rho(p) - rho(m));
                             else if (p >= 0) gr[a] = rho(p) - rho(l);
                             else if (m >= 0) gr[a] = rho(l) - rho(m);

@@ -89,7 +89,7 @@ private:
     int nslab_ = 1;
     std::vector<double> beta_, eps_i_, re_i_, solid_frac_, gradrho_, lapu_;
     std::vector<Vec3> vt_, fexp_, ub_i_, fd_i_;
-    std::vector<double> M_, Fe_;  // per cell: the drag's known part Σ W β' ṽ, the explicit exchange
+    std::vector<double> M_, Fe_, rho_;  // per cell: the drag's known part Σ W β' ṽ, the explicit exchange
     Vec3 fluid_ex_ = Vec3::Zero(), grain_ex_ = Vec3::Zero();
 };
 

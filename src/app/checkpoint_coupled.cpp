@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bridgelb/app/checkpointing.hpp"
-#include "bridgelb/app/coupler.hpp"
 #include "bridgelb/app/run_coupled.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/study/monitors.hpp"
 
 namespace bridgelb::app {
@@ -87,7 +87,7 @@ void from_json(const nlohmann::json& j, CoupledState& st) {
 }  // namespace
 
 std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
-                                     const dem::System& dem, const Coupler& coupler,
+                                     const dem::System& dem, const coupling::Coupler& coupler,
                                      const ResumablePvd& pvd) {
     auto d = ck.driver_state(st.step, st.time);
     nlohmann::json m{{"loop", to_json(st)}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
@@ -102,7 +102,7 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
     });
 }
 
-void restore_coupled_run(const Checkpointing& ck, dem::System& dem, Coupler& coupler,
+void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Coupler& coupler,
                          CoupledState& st) {
     const auto& d = ck.restart_driver();
     dem.import_state(io::load_dem(ck.restart().part("dem")));

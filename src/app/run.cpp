@@ -1,21 +1,23 @@
 #include "bridgelb/app/run.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+
+#include <filesystem>
 #include <iostream>
 
 #include "bridgelb/app/run_coupled.hpp"
 #include "bridgelb/app/run_dem.hpp"
 #include "bridgelb/app/run_fluid.hpp"
-#include "bridgelb/app/setup.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/coupling/setup.hpp"
 #include "bridgelb/geometry/voxelise.hpp"
 
 namespace bridgelb::app {
 namespace {
 
 // Checks that hold for every mode; returns the converter.
-units::Converter checked_converter(const LatticeSetup& s) {
+units::Converter checked_converter(const coupling::LatticeSetup& s) {
     units::Converter conv(s.converter_input);
     conv.check_stability(s.limits);
     return conv;
@@ -30,8 +32,9 @@ std::string prepare_out_dir(const config::Case& c, const std::string& requested)
     const std::string probe = dir + "/.bridgelb-write-test";
     FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "w");
     if (!f)
-        throw InputError(fmt::format("output folder '{}' is not writable{}: choose another with --out or output.folder",
-                                     dir, ec ? " (" + ec.message() + ")" : ""));
+        throw InputError(fmt::format(
+            "output folder '{}' is not writable{}: choose another with --out or output.folder", dir,
+            ec ? " (" + ec.message() + ")" : ""));
     std::fclose(f);
     std::filesystem::remove(probe, ec);
     return dir;
@@ -42,32 +45,35 @@ std::string prepare_out_dir(const config::Case& c, const std::string& requested)
 int check_case_file(const std::string& file, const std::vector<std::string>& overrides) {
     auto c = config::Case::load(file, overrides);
     if (c.str("simulation.mode") == "dem") return check_dem_case(c);  // dry: no lattice
-    auto setup = lattice_setup(c);
+    auto setup = coupling::lattice_setup(c);
     units::Converter conv(setup.converter_input);
-    std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode")) << describe(setup, conv);
+    std::cout << fmt::format("case {}: mode {}\n", file, c.str("simulation.mode"))
+              << coupling::describe(setup, conv);
     conv.check_stability(setup.limits);
-    auto vox = geometry::voxelise(*setup.scene.fluid, setup.origin, conv.dx(), setup.nx, setup.ny, setup.nz);
+    auto vox = geometry::voxelise(*setup.scene.fluid, setup.origin, conv.dx(), setup.nx, setup.ny,
+                                  setup.nz);
     std::cout << fmt::format("  fluid cells: {} of {} ({} wall links)\n", vox.fluid_cells,
                              (long long)setup.nx * setup.ny * setup.nz, vox.links.size());
-    if (auto map = mud_on_lattice(setup, conv)) std::cout << rheology::format(*map);
+    if (auto map = coupling::mud_on_lattice(setup, conv)) std::cout << rheology::format(*map);
     const std::string mode = c.str("simulation.mode");
-    if (mode == "resolved" || mode == "unresolved") check_coupled_case(c, setup, conv);
+    if (coupling::has_coupler(mode)) check_coupled_case(c, setup, conv);
     std::cout << "check: ok\n";
     return 0;
 }
 
-int run_case_file(const std::string& file, const std::vector<std::string>& overrides, RunOptions opt) {
+int run_case_file(const std::string& file, const std::vector<std::string>& overrides,
+                  RunOptions opt) {
     auto c = config::Case::load(file, overrides);
     const std::string mode = c.str("simulation.mode");
     if (mode == "dem") {
         opt.out_dir = prepare_out_dir(c, opt.out_dir);
         return run_dem_case(c, opt);
     }
-    auto setup = lattice_setup(c);
+    auto setup = coupling::lattice_setup(c);
     auto conv = checked_converter(setup);
     opt.out_dir = prepare_out_dir(c, opt.out_dir);
     if (mode == "fluid") return run_fluid_case(c, setup, conv, opt);
-    if (mode == "resolved" || mode == "unresolved") return run_coupled_case(c, setup, conv, opt);
+    if (coupling::has_coupler(mode)) return run_coupled_case(c, setup, conv, opt);
     throw InputError(fmt::format("simulation.mode = \"{}\" cannot run in this build yet", mode));
 }
 

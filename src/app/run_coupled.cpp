@@ -14,16 +14,12 @@
 #include <optional>
 
 #include "bridgelb/app/checkpointing.hpp"
-#include "bridgelb/app/coupler.hpp"
-#include "bridgelb/app/fluid_setup.hpp"
+#include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/app/progress.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/output.hpp"
 #include "bridgelb/dem/setup.hpp"
-#include "bridgelb/ibm/hydrodynamic_radius.hpp"
-#include "bridgelb/ibm/lubrication_loads.hpp"
-#include "bridgelb/ibm/motion.hpp"
-#include "bridgelb/ibm/split_virtual_mass.hpp"
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/study/fields.hpp"
@@ -68,7 +64,7 @@ struct Prepared {
 
 int face_index(const std::string& name) {
     for (int f = 0; f < 6; ++f)
-        if (name == kFaceNames[f]) return f;
+        if (name == coupling::kFaceNames[f]) return f;
     return -1;
 }
 
@@ -96,7 +92,7 @@ geometry::WellboreDims wellbore_dims(const config::Case& c) {
 
 // The fracture in the study's frame. Shapes without one get a frame beyond the box (every
 // grain then counts as in the wellbore) of nominal size, so the loss monitor still runs.
-study::SlotFrame slot_frame(const config::Case& c, const LatticeSetup& s, const Vec3& box_hi, double dx) {
+study::SlotFrame slot_frame(const config::Case& c, const coupling::LatticeSetup& s, const Vec3& box_hi, double dx) {
     if (s.scene.kind == "wellbore") return study::wellbore_slot_frame(wellbore_dims(c));
     study::SlotFrame f;
     if (s.scene.kind == "slot") {
@@ -112,7 +108,7 @@ study::SlotFrame slot_frame(const config::Case& c, const LatticeSetup& s, const 
 // on the box faces. Grains must pass through the open (pressure/velocity) faces, so their
 // walls are the same shape lengthened by `e` through each open face (the cap then lies
 // beyond the box, where grains have already been removed).
-geometry::ShapePtr opened_scene(const config::Case& c, const LatticeSetup& s, const std::array<std::string, 6>& type,
+geometry::ShapePtr opened_scene(const config::Case& c, const coupling::LatticeSetup& s, const std::array<std::string, 6>& type,
                                 double e, const Vec3& dom_lo, const Vec3& dom_hi) {
     auto open = [&](int f) { return open_face(type[f]); };
     const std::string kind = s.scene.kind;
@@ -143,11 +139,11 @@ geometry::ShapePtr opened_scene(const config::Case& c, const LatticeSetup& s, co
     return geometry::make_box(lo, hi);
 }
 
-Prepared prepare(const config::Case& c, const LatticeSetup& s, const units::Converter& conv) {
+Prepared prepare(const config::Case& c, const coupling::LatticeSetup& s, const units::Converter& conv) {
     Prepared p;
     p.box_lo = s.origin;
     p.box_hi = s.origin + Vec3(s.nx, s.ny, s.nz) * conv.dx();
-    for (int f = 0; f < 6; ++f) p.face_type[f] = c.str(std::string("boundary.") + kFaceNames[f] + ".type");
+    for (int f = 0; f < 6; ++f) p.face_type[f] = c.str(std::string("boundary.") + coupling::kFaceNames[f] + ".type");
 
     // An outlet: grains and mud must be able to leave, or the domain fills and the run means nothing.
     bool any_pressure = false;
@@ -169,7 +165,7 @@ Prepared prepare(const config::Case& c, const LatticeSetup& s, const units::Conv
     if (!open_face(p.face_type[p.loss_face]))
         c.fail("coupling.loss_face", fmt::format("the loss face {} is a \"{}\" face; make it a pressure outlet or choose "
                                                  "another face",
-                                                 kFaceNames[p.loss_face], p.face_type[p.loss_face]));
+                                                 coupling::kFaceNames[p.loss_face], p.face_type[p.loss_face]));
 
     p.frame = slot_frame(c, s, p.box_hi, conv.dx());
     p.aperture = s.scene.aperture;
@@ -288,34 +284,34 @@ std::string mm(double m) { return fmt::format("{:.3g}", m * 1e3); }
 
 }  // namespace
 
-int check_coupled_case(const config::Case& c, const LatticeSetup& s, const units::Converter& conv) {
+int check_coupled_case(const config::Case& c, const coupling::LatticeSetup& s, const units::Converter& conv) {
     const std::string mode = c.str("simulation.mode");
     Prepared p = prepare(c, s, conv);
-    CouplerInput in{c, s, conv, *p.dem.system, p.d_min, p.d_max};
-    check_coupler(mode, in);
+    coupling::CouplerInput in{c, s, conv, *p.dem.system, p.d_min, p.d_max, p.substeps, [&p](const Vec3& x) { return wall_sdf(p, x); }};
+    coupling::check_coupler(mode, in);
     std::cout << fmt::format("  grains: d = {} … {} mm ({:.2f} … {:.2f} cells), {} inserted, injection {}\n", mm(p.d_min),
                              mm(p.d_max), p.d_min / conv.dx(), p.d_max / conv.dx(), p.dem.system->particles().size(),
                              p.dem.injectors.empty() ? "off" : fmt::format("on ({} inlet{})", p.dem.injectors.size(),
                                                                           p.dem.injectors.size() > 1 ? "s" : ""));
     std::cout << fmt::format("  DEM: {} substeps of {:.4g} s per fluid step (Rayleigh time {:.4g} s)\n", p.substeps,
                              conv.dt() / p.substeps, p.dem.step.rayleigh);
-    std::cout << fmt::format("  loss rate through {}\n", kFaceNames[p.loss_face]);
+    std::cout << fmt::format("  loss rate through {}\n", coupling::kFaceNames[p.loss_face]);
     for (int f = 0; f < 6; ++f)
         if (p.face_type[f] == "velocity")
             std::cout << fmt::format("  note: boundary.{}.type = \"velocity\" imposes the flow, so a plug cannot lower the "
                                      "loss rate (Q/Q0 shows transients only) and the flow speeds up in what stays open; "
                                      "a pressure difference lets it fall\n",
-                                     kFaceNames[f]);
+                                     coupling::kFaceNames[f]);
     return 0;
 }
 
-int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::Converter& conv, const RunOptions& opt) {
+int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s, const units::Converter& conv, const RunOptions& opt) {
     const std::string mode = c.str("simulation.mode");
     Checkpointing ck(c, opt, mode);  // validates a --restart file before anything is written
     Prepared p = prepare(c, s, conv);
     dem::System& dem = *p.dem.system;
-    CouplerInput in{c, s, conv, dem, p.d_min, p.d_max};
-    auto coupler = make_coupler(mode, in);
+    coupling::CouplerInput in{c, s, conv, dem, p.d_min, p.d_max, p.substeps, [&p](const Vec3& x) { return wall_sdf(p, x); }};
+    auto coupler = coupling::make_coupler(mode, in);
     if ((ck.periodic() || ck.restarting()) && !coupler->can_checkpoint())
         throw InputError(fmt::format("simulation.mode = \"{}\" cannot checkpoint yet: set checkpoint.every_steps = 0 "
                                      "and run without --restart",
@@ -336,53 +332,11 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     const double u_limit = c.real("fluid.max_lattice_velocity");
     const long long check_every = c.integer("simulation.progress_interval");
     const double stop_after = c.real("coupling.stop_after_bridge");
-    const double rho_f = c.real("fluid.density");
-    const double cv = coupler->uses_virtual_mass() ? c.real("coupling.virtual_mass") : 0.0;
     const bool inlet_fluid = c.str("coupling.inlet_velocity") == "fluid";
     const bool rate_follows_fluid = c.str("coupling.inject_rate") == "fluid";
     std::vector<std::vector<Vec3>> inlet_points;  // per injector, for coupling.inject_rate = "fluid"
     for (const auto& inj : st.injectors) inlet_points.push_back(inj.inlet_points());
-    const Vec3 g = dem.params().gravity;
     dem.set_time(0);
-    // Lubrication (resolved mode only: the unresolved drag law holds no gaps), once per DEM
-    // substep from that substep's gaps and approach speeds (ibm/lubrication_loads.hpp).
-    std::optional<ibm::LubricationLoads> lub;
-    const double mu_ref = conv.density() * conv.to_si_kinematic_viscosity(conv.lattice_viscosity());
-    // Gaps that carried a force, summed over substeps (this run segment: not checkpointed).
-    long long lub_pair_substeps = 0, lub_wall_substeps = 0;
-    if (mode == "resolved" && c.flag("coupling.lubrication")) {
-        // (ε, h_c) of the calibration at the reference τ, unless the case sets them (≥ 0).
-        const ibm::LubricationParams cal = ibm::lubrication_calibration(conv.tau());
-        const double hc = c.real("coupling.lubrication_cutoff");
-        const double eps = c.real("coupling.lubrication_film_offset");
-        ibm::LubricationSettings ls;
-        ls.cutoff = (hc < 0 ? cal.cutoff : hc) * conv.dx();
-        ls.film_offset = (eps < 0 ? cal.film_offset : eps) * conv.dx();
-        // The wall gaps' own (ε_w, h_c,w) (validation lubrication-wall); the keys set both.
-        const ibm::LubricationParams cal_w = ibm::lubrication_wall_calibration(conv.tau());
-        ls.wall_cutoff = (hc < 0 ? cal_w.cutoff : hc) * conv.dx();
-        ls.wall_film_offset = (eps < 0 ? cal_w.film_offset : eps) * conv.dx();
-        ls.wall_reference_radius = eps < 0 ? ibm::kLubricationWallReferenceRadius * conv.dx() : 0.0;
-        ls.range = std::max({cal.range * conv.dx(), ls.cutoff, ls.wall_cutoff});
-        ls.offset = ibm::hydrodynamic_offset(conv.tau()) * conv.dx();
-        ls.dt = dt / p.substeps;
-        // Skin of one cell: a grain moving further in a fluid step stops the run (below).
-        lub.emplace(ls, conv.dx());
-    }
-    // The viscosity of a gap: the mud's law at the film's shear rate, within the viscosity range
-    // the lattice applies (its clamp: a Bingham or power-law film at rest would otherwise be
-    // infinitely stiff); a Newtonian fluid's own.
-    double mu_lo = mu_ref, mu_hi = mu_ref;
-    if (auto map = lub ? mud_on_lattice(s, conv) : std::nullopt) {
-        mu_lo = conv.density() * conv.to_si_kinematic_viscosity(map->nu_min);
-        mu_hi = conv.density() * conv.to_si_kinematic_viscosity(map->nu_max);
-    }
-    const ibm::GapViscosity gap_viscosity = [&](const Vec3&, double shear) {
-        if (!s.mud || mu_lo == mu_hi) return mu_ref;
-        return std::clamp(rheology::eta(s.mud->law, shear), mu_lo, mu_hi);
-    };
-    const ibm::PointField lub_wall = [&](const Vec3& x) { return wall_sdf(p, x); };
-
     std::map<std::string, std::string> meta;
     meta["case"] = c.text();
     meta["case_file"] = c.file();
@@ -413,7 +367,7 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     if (!ck.restarting()) {
         std::string h = study::LossMonitor::csv_header();
         h.pop_back();  // its newline
-        for (int f : other_open) h += fmt::format(",q_{}_m3_s", kFaceNames[f]);
+        for (int f : other_open) h += fmt::format(",q_{}_m3_s", coupling::kFaceNames[f]);
         csv << "step," << h << "\n";
     }
     if (ck.restarting()) keep_csv_rows_upto(opt.out_dir + "/" + name + "_grains.csv", ck.restart_driver().time_s, 1e-8, 1);
@@ -511,13 +465,13 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         j["wall_time_s"] = progress.elapsed_s(), j["mlups"] = progress.mlups();
         j["threads"] = omp_get_max_threads();
         j["mass_drift_rel"] = coupler->mass_drift();
-        j["loss_face"] = kFaceNames[p.loss_face];
+        j["loss_face"] = coupling::kFaceNames[p.loss_face];
         j["loss_rate_m3_s"] = st.q_loss, j["loss_rate_reference_m3_s"] = st.q0, j["loss_rate_ratio"] = q_ratio();
         j["cumulative_loss_m3"] = st.cumulative_loss;
         j["grains"] = {{"injected", st.injected}, {"in_wellbore", wb}, {"in_fracture", fr}, {"lost", lost()},
                        {"out_other_faces", other_out()}, {"present", dem.particles().size()}};
         for (int f = 0; f < 6; ++f)
-            if (open_face(p.face_type[f])) j["outflow_m3_s"][kFaceNames[f]] = coupler->outflow(f);
+            if (open_face(p.face_type[f])) j["outflow_m3_s"][coupling::kFaceNames[f]] = coupler->outflow(f);
         j["bridge"] = {{"formed", st.bridge.formed}};
         if (st.bridge.formed)
             j["bridge"].update({{"time_s", st.bridge.time},
@@ -536,18 +490,6 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         j["study"] = st.loss->summary();
         j["study"]["bridge_tolerance_m"] = c.real("coupling.bridge_tolerance");
         j["study"]["fracture_volume_m3"] = p.frame.volume();
-        j["lubrication"] = {{"enabled", lub.has_value()}};
-        if (lub)
-            j["lubrication"].update({{"cutoff_dx", lub->settings().cutoff / conv.dx()},
-                                     {"film_offset_dx", lub->settings().film_offset / conv.dx()},
-                                     {"wall_cutoff_dx", lub->settings().wall_cutoff / conv.dx()},
-                                     {"wall_film_offset_dx", lub->settings().wall_film_offset / conv.dx()},
-                                     {"wall_reference_radius_dx", lub->settings().wall_reference_radius / conv.dx()},
-                                     {"range_dx", lub->settings().range / conv.dx()},
-                                     {"hydrodynamic_offset_dx", lub->settings().offset / conv.dx()},
-                                     {"viscosity_range_pa_s", {mu_lo, mu_hi}},
-                                     {"pair_gap_substeps", lub_pair_substeps},
-                                     {"wall_gap_substeps", lub_wall_substeps}});
         coupler->summarise(j);
         io::write_file_atomically(opt.out_dir + "/" + name + "_summary.json", j.dump(2) + "\n");
     };
@@ -582,7 +524,7 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     // A velocity face imposes the flow: the loss rate cannot fall when the fracture plugs.
     std::string velocity_face;
     for (int f = 0; f < 6; ++f)
-        if (p.face_type[f] == "velocity" && velocity_face.empty()) velocity_face = kFaceNames[f];
+        if (p.face_type[f] == "velocity" && velocity_face.empty()) velocity_face = coupling::kFaceNames[f];
 
     std::string status = "completed";
     for (st.step = st.step + 1; st.step <= steps; ++st.step) {
@@ -594,43 +536,17 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
         const std::size_t n = P.size();
         fh.assign(n, Vec3::Zero()), th.assign(n, Vec3::Zero());
         coupler->after_fluid(dem, fh, th);
-        // 4: DEM substeps. The lattice carries only the dynamic pressure, so each grain gets
-        // the buoyancy −ρ_f V g explicitly (unless the coupler's loads hold it). Virtual mass
-        // (Schwarz et al. 2015) on the fluid loads only (ibm/split_virtual_mass.hpp):
-        // (m + C_V ρ_f V) δv = (F_h + F_b + m g) Δt + C_V ρ_f V δv_prev, applied as the extra load
-        // C_V ρ_f V (δv_prev − δv)/Δt; contacts and lubrication act on the grain's own mass inside
-        // the substeps, and the lagged δv_prev is the fluid part of the last step's velocity
-        // change, never the contacts' share (feeding that back pumped the grains' vibration on
-        // their contacts: quickstart seed 2, docs/study.md §1).
-        for (std::size_t i = 0; i < n; ++i) {
-            const double vol = 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
-            Vec3 f = fh[i], t = th[i];
-            if (!coupler->loads_include_buoyancy()) f -= rho_f * vol * g;
-            // C_V < 0: the per-grain default of ibm/motion.hpp (stable for ρ_p/ρ_f 0.3 … 10).
-            const double cvi = cv < 0 ? ibm::auto_virtual_mass(P.m[i] / (vol * rho_f)) : cv;
-            if (cvi > 0 && !P.fixed[i]) {
-                // Eigen vectors are not zeroed by default: a new grain starts with no history.
-                auto& mem = st.dv_prev.try_emplace(P.id[i], Vec3::Zero(), Vec3::Zero()).first->second;
-                const double m = P.m[i], ma = cvi * rho_f * vol;
-                const double I = 1.0 / P.inv_i[i], ia = cvi * rho_f / (m / vol) * I;
-                const auto lin = ibm::split_virtual_mass<Vec3>(f + m * g, mem.first, m, ma, dt);
-                const auto rot = ibm::split_virtual_mass<Vec3>(t, mem.second, I, ia, dt);
-                f += lin.extra_load, t += rot.extra_load;
-                mem = {lin.dv, rot.dv};
-            }
-            P.fext[i] = f, P.text[i] = t;
-        }
-        if (lub) {
-            // One substep at a time: the fluid load held fixed, the lubrication load anew from
-            // each substep's state. With no gap below the cut-off this is bitwise the single
-            // advance(substeps, dt) call (the DEM re-forms its totals from the same load).
+        // 4: DEM substeps with the loads the coupler completes (buoyancy, virtual mass) held
+        // fixed, and the loads it recomputes per substep (lubrication) added anew from each
+        // substep's state. With no such load this is bitwise the single advance(substeps, dt)
+        // call (the DEM re-forms its totals from the same load).
+        coupler->grain_loads(dem, fh, th, st.dv_prev, P.fext, P.text);
+        if (coupler->has_substep_loads()) {
             const std::vector<Vec3> fluid_load(P.fext);
-            lub->invalidate();  // candidates built at each fluid step: a restart repeats them
+            coupler->begin_substeps();
             for (int k = 0; k < p.substeps; ++k) {
                 std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
-                lub->add({P.x, P.v, P.r, P.m}, lub_wall, gap_viscosity, P.fext);
-                lub_pair_substeps += (long long)lub->active_pairs();
-                lub_wall_substeps += (long long)lub->active_walls();
+                coupler->add_substep_loads(dem, P.fext);
                 dem.advance(1, dt / p.substeps);
             }
             std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
@@ -777,7 +693,7 @@ int run_coupled_case(const config::Case& c, const LatticeSetup& s, const units::
     std::cout << fmt::format("{} ({}): {} steps, t = {:.4g} s, {:.2f} MLUPS; grains: {} injected, {} in the wellbore, "
                              "{} in the fracture, {} lost through {}\n",
                              name, mode, st.step, st.time, progress.mlups(), st.injected, wb_end, fr_end, lost(),
-                             kFaceNames[p.loss_face]);
+                             coupling::kFaceNames[p.loss_face]);
     const double down = 100.0 * (1.0 - q_ratio());
     if (st.bridge.formed)
         // Depth s < 0 is the pipe side of the mouth plane, s > 0 inside the fracture (study::SlotFrame).

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bridgelb/app/checkpointing.hpp"
-#include "bridgelb/app/fluid_setup.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/app/progress.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/io/pvd.hpp"
@@ -19,14 +19,14 @@
 namespace bridgelb::app {
 namespace {
 
-io::ImageData frame(const config::Case& c, const LatticeSetup& s, const units::Converter& conv,
+io::ImageData frame(const config::Case& c, const coupling::LatticeSetup& s, const units::Converter& conv,
                     const lbm::Fluid<double>& fl, double t, bool local_viscosity) {
     io::ImageData img;
     img.nx = s.nx, img.ny = s.ny, img.nz = s.nz;
     for (int i = 0; i < 3; ++i) img.origin[i] = s.origin[i];
     img.spacing = conv.dx();
-    append_flow_fields(fl, conv, img.fields);
-    if (local_viscosity) append_rheology_fields(fl, conv, img.fields);
+    coupling::append_flow_fields(fl, conv, img.fields);
+    if (local_viscosity) coupling::append_rheology_fields(fl, conv, img.fields);
     const std::size_t n = std::size_t(s.nx) * s.ny * s.nz;
     img.flags.resize(n);
     fl.fill_flags(img.flags);
@@ -43,13 +43,13 @@ io::ImageData frame(const config::Case& c, const LatticeSetup& s, const units::C
 
 }  // namespace
 
-int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Converter& conv,
+int run_fluid_case(const config::Case& c, const coupling::LatticeSetup& s, const units::Converter& conv,
                    const RunOptions& opt) {
     Checkpointing ck(c, opt, "fluid");  // validates a --restart file before anything is written
-    auto fs = make_fluid(c, s, conv);
+    auto fs = coupling::make_fluid(c, s, conv);
     auto& fl = *fs.fluid;
     // A non-Newtonian mud steps with its lattice viscosity policy (one kernel per law).
-    auto mud = mud_on_lattice(s, conv);
+    auto mud = coupling::mud_on_lattice(s, conv);
     const bool local = mud && !std::holds_alternative<rheology::Newtonian>(s.mud->law);
     if (local) fl.reset_local_viscosity(conv.lattice_viscosity());
     long long clamped_low = 0, clamped_high = 0;
@@ -97,7 +97,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     for (int f = 0; f < 6; ++f)
         if (fs.face_type[f] == "pressure" || fs.face_type[f] == "velocity") {
             open_faces.push_back(f);
-            if (!ck.restarting()) csv << ",Q_out_" << kFaceNames[f] << "_m3_s";
+            if (!ck.restarting()) csv << ",Q_out_" << coupling::kFaceNames[f] << "_m3_s";
         }
     if (!ck.restarting()) csv << ",mass_rel\n";
     // Outward volume flux through a face (positive = leaving the domain).
@@ -157,7 +157,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
             }
             monitor(step);
             std::string extra;
-            for (int f : open_faces) extra += fmt::format(" Q[{}] = {:.4g} m³/s", kFaceNames[f], outflow(f));
+            for (int f : open_faces) extra += fmt::format(" Q[{}] = {:.4g} m³/s", coupling::kFaceNames[f], outflow(f));
             progress.update(step, step * conv.dt(), extra);
         }
         if (const int sig = ck.stop_signal()) return ck.stopped(sig, step, step * conv.dt(), checkpoint(step));
@@ -193,7 +193,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     summary["wall_time_s"] = progress.elapsed_s(), summary["mlups"] = mlups;
     if (ck.restarting()) summary["restarted_from"] = {{"file", opt.restart}, {"step", start_step}};
     summary["mass_drift_rel"] = fl.total_mass() / mass0 - 1.0;
-    for (int f : open_faces) summary["outflow_m3_s"][kFaceNames[f]] = outflow(f);
+    for (int f : open_faces) summary["outflow_m3_s"][coupling::kFaceNames[f]] = outflow(f);
     if (mud) {
         summary["rheology"] = rheology::to_json(*s.mud);
         summary["rheology_lattice"] = rheology::to_json(*mud);
@@ -213,7 +213,7 @@ int run_fluid_case(const config::Case& c, const LatticeSetup& s, const units::Co
     }
     io::write_file_atomically(opt.out_dir + "/" + name + "_summary.json", summary.dump(2) + "\n");
     std::cout << fmt::format("{}: {} steps, t = {:.4g} s, {:.1f} MLUPS", name, step, step * conv.dt(), mlups);
-    for (int f : open_faces) std::cout << fmt::format(", Q[{}] = {:.4g} m³/s", kFaceNames[f], outflow(f));
+    for (int f : open_faces) std::cout << fmt::format(", Q[{}] = {:.4g} m³/s", coupling::kFaceNames[f], outflow(f));
     std::cout << "\n";
     return 0;
 }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "bridgelb/app/developed_profile.hpp"
+#include "bridgelb/coupling/developed_profile.hpp"
 
 // A wide duct (200 × 16 cells) behaves as a slot away from its short sides. With mirror ghosts
 // (u_ghost = −u) the discrete slot solution of u_{j+1} − 2u_j + u_{j−1} = −1 is the quadratic
@@ -11,7 +11,7 @@
 TEST(DevelopedProfile, WideDuctCentreIsTheDiscreteSlotSolution) {
     const int na = 200, nb = 16;
     std::vector<std::uint8_t> fluid(na * nb, 1);
-    auto u = bridgelb::app::developed_profile(fluid, na, nb, 1.0);
+    auto u = bridgelb::coupling::developed_profile(fluid, na, nb, 1.0);
     const double c = (nb - 1) / 2.0, A = ((c + 1) * (c + 1) + c * c) / 4;
     const int mid = na / 2;
     const double centre = u[mid + na * (nb / 2)];
@@ -27,12 +27,14 @@ TEST(DevelopedProfile, MeanIsExact) {
     for (int b = 0; b < nb; ++b)
         for (int a = 0; a < na; ++a)
             if (std::hypot(a + 0.5 - 10, b + 0.5 - 10) < 9) fluid[a + na * b] = 1;
-    auto u = bridgelb::app::developed_profile(fluid, na, nb, 0.05);
+    auto u = bridgelb::coupling::developed_profile(fluid, na, nb, 0.05);
     double sum = 0;
     int n = 0;
     for (int i = 0; i < na * nb; ++i)
-        if (fluid[i]) sum += u[i], ++n;
-        else EXPECT_EQ(u[i], 0.0);
+        if (fluid[i])
+            sum += u[i], ++n;
+        else
+            EXPECT_EQ(u[i], 0.0);
     EXPECT_NEAR(sum / n, 0.05, 1e-12);
     // Near-circular duct: centre/mean close to Hagen–Poiseuille's 2 (staircase walls).
     EXPECT_NEAR(u[10 + na * 10] / 0.05, 2.0, 0.1);

@@ -1,17 +1,17 @@
-// The unresolved mode behind the coupled driver's Coupler interface (run_adapter.cpp), driven
-// the way run_coupled.cpp drives it: a small periodic box of mud with grains moving through it,
-// grains added and removed between steps, and the momentum the fluid gains equal to minus what
-// the grains get.
+// The unresolved mode behind the coupled driver's coupling::Coupler interface
+// (coupler_unresolved.cpp), driven the way run_coupled.cpp drives it: a small periodic box of mud
+// with grains moving through it, grains added and removed between steps, and the momentum the fluid
+// gains equal to minus what the grains get.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "bridgelb/app/coupler.hpp"
-#include "bridgelb/app/setup.hpp"
 #include "bridgelb/config/case.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/coupling/coupler_unresolved.hpp"
+#include "bridgelb/coupling/setup.hpp"
 #include "bridgelb/dem/setup.hpp"
-#include "bridgelb/unresolved/run_adapter.hpp"
 
 using namespace bridgelb;
 
@@ -62,18 +62,18 @@ fractions = [1.0]
 
 struct Box {
     config::Case c;
-    app::LatticeSetup s;
+    coupling::LatticeSetup s;
     units::Converter conv;
     dem::CaseSetup dem;
-    std::unique_ptr<app::Coupler> cp;
+    std::unique_ptr<coupling::Coupler> cp;
     std::vector<Vec3> f, t;
     explicit Box(const std::string& extra = "")
         : c(config::Case::parse(std::string(kCase) + extra, "adapter.toml")),
-          s(app::lattice_setup(c)),
+          s(coupling::lattice_setup(c)),
           conv(s.converter_input),
           dem(dem::setup_from_case(c)) {
-        app::CouplerInput in{c, s, conv, *dem.system, 0.4e-3, 0.4e-3};
-        cp = unresolved::make_unresolved_coupler(in);
+        coupling::CouplerInput in{c, s, conv, *dem.system, 0.4e-3, 0.4e-3, 1, {}};
+        cp = coupling::make_unresolved_coupler(in);
     }
     dem::System& sys() { return *dem.system; }
     std::size_t add(const Vec3& x, const Vec3& v) { return sys().add_particle(x, 0.2e-3, 0, v); }
@@ -103,10 +103,25 @@ struct Box {
 TEST(UnresolvedAdapter, Interface) {
     Box b;
     EXPECT_EQ(b.cp->mode(), "unresolved");
-    EXPECT_TRUE(b.cp->loads_include_buoyancy());
-    EXPECT_FALSE(b.cp->uses_virtual_mass());
+    EXPECT_FALSE(b.cp->has_substep_loads());
     EXPECT_TRUE(b.cp->can_checkpoint());
     EXPECT_EQ(b.cp->fluid_cells(), 8 * 8 * 8);
+}
+
+// The unresolved loads are complete as the coupling gives them: buoyancy inside the
+// pressure-gradient force, no virtual mass (its memory stays empty), so the DEM holds exactly
+// the hydrodynamic loads.
+TEST(UnresolvedAdapter, GrainLoadsAreTheHydrodynamicLoads) {
+    Box b;
+    b.add(Vec3(1.1e-3, 2.0e-3, 2.2e-3), Vec3(0.01, 0, 0));
+    b.cp->grains_changed(b.sys());
+    b.step();
+    std::vector<Vec3> fe(1), te(1);
+    coupling::VirtualMassMemory mem;
+    b.cp->grain_loads(b.sys(), b.f, b.t, mem, fe, te);
+    EXPECT_EQ(fe[0], b.f[0]);
+    EXPECT_EQ(te[0], b.t[0]);
+    EXPECT_TRUE(mem.empty());
 }
 
 TEST(UnresolvedAdapter, MomentumExchangeIsEqualAndOpposite) {
@@ -167,11 +182,11 @@ TEST(UnresolvedAdapter, RefusesVirtualMass) {
     Box b;  // a valid case builds
     const auto c =
         config::Case::parse(std::string(kCase) + "", "adapter.toml", {"coupling.virtual_mass=0.5"});
-    const auto s = app::lattice_setup(c);
+    const auto s = coupling::lattice_setup(c);
     units::Converter conv(s.converter_input);
     auto d = dem::setup_from_case(c);
-    app::CouplerInput in{c, s, conv, *d.system, 0.4e-3, 0.4e-3};
-    EXPECT_THROW(unresolved::check_unresolved_case(in), InputError);
+    coupling::CouplerInput in{c, s, conv, *d.system, 0.4e-3, 0.4e-3, 1, {}};
+    EXPECT_THROW(coupling::check_unresolved_case(in), InputError);
 }
 
 }  // namespace

@@ -21,6 +21,10 @@
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/io/pvd.hpp"
 
+namespace bridgelb::coupling {
+class Coupler;
+}
+
 namespace bridgelb::app {
 
 /// A case's identity for restarts: every key's effective value (defaults included, after
@@ -89,19 +93,20 @@ class ResumablePvd {
 /// The injector's random stream goes to d.rng["dem.inject"], its bookkeeping to
 /// monitors["inject"]; restore_injector reads them back (InputError when absent).
 /// Further inlets (k ≥ 1) go to d.rng["dem.inject.inlet<k>"] and monitors["inject_inlet<k>"].
-void save_injectors(const std::vector<dem::Injector>& inj, io::DriverState& d, std::string& monitors_json);
-void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d, const std::string& file);
+void save_injectors(const std::vector<dem::Injector>& inj, io::DriverState& d,
+                    std::string& monitors_json);
+void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d,
+                       const std::string& file);
 
 struct CoupledState;
-class Coupler;
 /// The coupled driver's checkpoint: /driver (CoupledState as JSON, the injector, the .pvd
 /// entries), /dem (the grains), /coupling (the coupler's fluid and memory).
 std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
-                                     const dem::System& dem, const Coupler& coupler,
+                                     const dem::System& dem, const coupling::Coupler& coupler,
                                      const ResumablePvd& pvd);
 /// Restart of a coupled run: grains, coupler state and CoupledState from ck.restart();
 /// returns the stored .pvd entries (JSON) for ResumablePvd.
-void restore_coupled_run(const Checkpointing& ck, dem::System& dem, Coupler& coupler,
+void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Coupler& coupler,
                          CoupledState& st);
 /// The stored .pvd entries of a restart ("[]" on a fresh start).
 std::string restored_pvd_entries(const Checkpointing& ck);
@@ -110,8 +115,8 @@ std::string restored_pvd_entries(const Checkpointing& ck);
 /// stored case text), `compare A B` (bitwise, exit 1 listing what differs).
 int checkpoint_command(const std::string& action, const std::vector<std::string>& files);
 
-/// On restart, a CSV monitor keeps its header and the rows whose `column` (0: the first) is ≤ `upto`
-/// (rows a killed run wrote after its last checkpoint are dropped); rewritten atomically.
+/// On restart, a CSV monitor keeps its header and the rows whose `column` (0: the first) is ≤
+/// `upto` (rows a killed run wrote after its last checkpoint are dropped); rewritten atomically.
 /// `slack_rel` allows for the rounding of a printed time.
 void keep_csv_rows_upto(const std::string& path, double upto, double slack_rel = 0, int column = 0);
 

@@ -1,36 +1,12 @@
 #pragma once
-// From a case to the numbers every mode needs: the scene, the lattice box and the unit
-// converter. `bridgelb check` prints this; `bridgelb run` builds on it.
-#include <optional>
-#include <string>
-
-#include "bridgelb/config/case.hpp"
-#include "bridgelb/geometry/scene.hpp"
-#include "bridgelb/rheology/model.hpp"
-#include "bridgelb/units/converter.hpp"
+// Transitional: the case → lattice set-up moved to the coupling layer (coupling/setup.hpp).
+// Kept only for code that still names it app::… (tests/unit/test_rheology_laws.cpp); new code
+// includes bridgelb/coupling/setup.hpp.
+#include "bridgelb/coupling/setup.hpp"
 
 namespace bridgelb::app {
-
-struct LatticeSetup {
-    geometry::Scene scene;
-    units::ConverterInput converter_input;
-    units::Limits limits;
-    int nx = 0, ny = 0, nz = 0;
-    Vec3 origin;  ///< lower corner of cell (0,0,0), m
-    /// The mud when the case has a [rheology] section; the converter's reference viscosity
-    /// is then its apparent viscosity at the characteristic shear rate U/L.
-    std::optional<rheology::Model> mud;
-    double reference_shear_rate = 0;  ///< 1/s, U/L
-};
-
-/// The lattice viscosity policy of the mud (InputError when its viscosity range cannot be
-/// held stable at this dx and dt); nullopt for a Newtonian case without [rheology].
-std::optional<rheology::LatticeMap> mud_on_lattice(const LatticeSetup& s, const units::Converter& conv);
-
-/// Scene, dx, dims and the converter input from the case (InputError on bad input).
-LatticeSetup lattice_setup(const config::Case& c);
-
-/// Human-readable report of the setup (what `bridgelb check` prints).
-std::string describe(const LatticeSetup& s, const units::Converter& conv);
-
+using coupling::describe;
+using coupling::lattice_setup;
+using coupling::LatticeSetup;
+using coupling::mud_on_lattice;
 }  // namespace bridgelb::app

@@ -1,12 +1,12 @@
-#include "bridgelb/app/fluid_setup.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
 
 #include <fmt/format.h>
 
-#include "bridgelb/app/developed_profile.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/developed_profile.hpp"
 #include "bridgelb/geometry/voxelise.hpp"
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 
 namespace {
 
@@ -23,7 +23,8 @@ std::vector<std::uint8_t> face_mask(const std::vector<std::uint8_t>& flags, int 
         for (int a = 0; a < na; ++a) {
             int p[3];
             p[axis] = hi ? n[axis] - 1 : 0, p[ia] = a, p[ib] = b;
-            m[a + std::size_t(na) * b] = flags[p[0] + std::size_t(nx) * (p[1] + std::size_t(ny) * p[2])] == lbm::kFluid;
+            m[a + std::size_t(na) * b] =
+                flags[p[0] + std::size_t(nx) * (p[1] + std::size_t(ny) * p[2])] == lbm::kFluid;
         }
     return m;
 }
@@ -35,8 +36,9 @@ FluidSetup make_fluid(const config::Case& c, const LatticeSetup& s, const units:
     out.fluid = std::make_unique<lbm::Fluid<double>>(s.nx, s.ny, s.nz);
     auto& fl = *out.fluid;
     fl.set_viscosity(conv.lattice_viscosity());
-    fl.set_collision(c.str("lattice.collision") == "bgk" ? lbm::CollisionKind::bgk : lbm::CollisionKind::trt,
-                     c.real("lattice.trt_magic"));
+    fl.set_collision(
+        c.str("lattice.collision") == "bgk" ? lbm::CollisionKind::bgk : lbm::CollisionKind::trt,
+        c.real("lattice.trt_magic"));
     // The fluid solves for the dynamic pressure p − ρ g·x: gravity enters the particles'
     // buoyancy, not the fluid (so pressure faces stay uniform).
     Vec3 f = c.vec3("fluid.body_force");
@@ -55,8 +57,10 @@ FluidSetup make_fluid(const config::Case& c, const LatticeSetup& s, const units:
         if (type == "periodic") {
             const std::string other = std::string("boundary.") + kFaceNames[face ^ 1] + ".type";
             if (c.str(other) != "periodic")
-                c.fail(key + ".type", fmt::format("a periodic face needs its opposite face periodic too ({} is \"{}\")",
-                                                  other, c.str(other)));
+                c.fail(key + ".type",
+                       fmt::format(
+                           "a periodic face needs its opposite face periodic too ({} is \"{}\")",
+                           other, c.str(other)));
             fc.type = lbm::FaceType::periodic;
         } else if (type == "wall") {
             fc.type = lbm::FaceType::wall;
@@ -90,7 +94,8 @@ void append_flow_fields(const lbm::Fluid<double>& fl, const units::Converter& co
     io::ImageField rho{"density [kg/m^3]", 1, std::vector<double>(n)};
     fl.fill_density(rho.values);
     io::ImageField p{"pressure [Pa]", 1, std::vector<double>(n)};
-    for (std::size_t i = 0; i < n; ++i) p.values[i] = conv.lattice_density_to_pressure(rho.values[i]);
+    for (std::size_t i = 0; i < n; ++i)
+        p.values[i] = conv.lattice_density_to_pressure(rho.values[i]);
     for (auto& v : rho.values) v = conv.to_si_density(v);
     io::ImageField u{"velocity [m/s]", 3, std::vector<double>(3 * n)};
     fl.fill_velocity(u.values);
@@ -113,4 +118,4 @@ void append_rheology_fields(const lbm::Fluid<double>& fl, const units::Converter
     out.push_back(std::move(g));
 }
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

@@ -8,10 +8,11 @@
 #include <span>
 #include <vector>
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 
 /// `fluid` marks the face cells (na × nb, a fastest) that are fluid. Returns na·nb values
 /// whose mean over the fluid cells is `mean`; 0 on solid cells.
-std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int na, int nb, double mean);
+std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int na, int nb,
+                                      double mean);
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

@@ -1,11 +1,12 @@
-#include "bridgelb/app/setup.hpp"
+#include "bridgelb/coupling/setup.hpp"
+
+#include <fmt/format.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 #include "bridgelb/core/error.hpp"
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 
 LatticeSetup lattice_setup(const config::Case& c) {
     LatticeSetup s;
@@ -15,8 +16,9 @@ LatticeSetup lattice_setup(const config::Case& c) {
         const std::string across = c.str("lattice.across");
         double L = across == "aperture" ? s.scene.aperture : s.scene.pipe_diameter;
         if (!(L > 0))
-            c.fail("lattice.across", fmt::format("geometry.shape = \"{}\" has no {}: set lattice.dx instead",
-                                                 s.scene.kind, across));
+            c.fail("lattice.across",
+                   fmt::format("geometry.shape = \"{}\" has no {}: set lattice.dx instead",
+                               s.scene.kind, across));
         dx = L / double(c.integer("lattice.cells_across"));
     }
     auto& in = s.converter_input;
@@ -24,7 +26,7 @@ LatticeSetup lattice_setup(const config::Case& c) {
     in.density = c.real("fluid.density");
     in.viscosity = c.real("fluid.viscosity");
     in.velocity = c.real("fluid.velocity_scale");
-    in.length = s.scene.aperture > 0 ? s.scene.aperture
+    in.length = s.scene.aperture > 0        ? s.scene.aperture
                 : s.scene.pipe_diameter > 0 ? s.scene.pipe_diameter
                                             : (s.scene.hi - s.scene.lo).minCoeff();
     s.reference_shear_rate = in.velocity / in.length;
@@ -47,8 +49,10 @@ LatticeSetup lattice_setup(const config::Case& c) {
         long long r = std::llround(n);
         if (r < 1) r = 1;
         if (r > 4096)
-            c.fail("lattice.dx", fmt::format("{} cells along {} is more than 4096: coarsen lattice.dx or crop the domain",
-                                             r, "xyz"[axis]));
+            c.fail("lattice.dx",
+                   fmt::format(
+                       "{} cells along {} is more than 4096: coarsen lattice.dx or crop the domain",
+                       r, "xyz"[axis]));
         return int(r);
     };
     s.nx = cells(0), s.ny = cells(1), s.nz = cells(2);
@@ -56,23 +60,31 @@ LatticeSetup lattice_setup(const config::Case& c) {
     s.origin = (s.scene.lo + s.scene.hi) / 2 - Vec3(s.nx, s.ny, s.nz) * dx / 2;
     const double total = double(s.nx) * s.ny * s.nz;
     if (total > 4e8)
-        c.fail("lattice.dx", fmt::format("{:.3g} cells will not fit in memory: coarsen lattice.dx or crop the domain", total));
+        c.fail("lattice.dx",
+               fmt::format(
+                   "{:.3g} cells will not fit in memory: coarsen lattice.dx or crop the domain",
+                   total));
     return s;
 }
 
-std::optional<rheology::LatticeMap> mud_on_lattice(const LatticeSetup& s, const units::Converter& conv) {
+std::optional<rheology::LatticeMap> mud_on_lattice(const LatticeSetup& s,
+                                                   const units::Converter& conv) {
     if (!s.mud) return std::nullopt;
     return rheology::map_to_lattice(*s.mud, conv.density(), conv.dx(), conv.dt());
 }
 
 std::string describe(const LatticeSetup& s, const units::Converter& conv) {
-    std::string out = fmt::format("geometry: {} in box [{:.4g}, {:.4g}, {:.4g}] – [{:.4g}, {:.4g}, {:.4g}] m\n",
-                                  s.scene.kind, s.scene.lo.x(), s.scene.lo.y(), s.scene.lo.z(),
-                                  s.scene.hi.x(), s.scene.hi.y(), s.scene.hi.z());
-    out += fmt::format("lattice: {} × {} × {} = {:.4g} cells\n", s.nx, s.ny, s.nz, double(s.nx) * s.ny * s.nz);
+    std::string out =
+        fmt::format("geometry: {} in box [{:.4g}, {:.4g}, {:.4g}] – [{:.4g}, {:.4g}, {:.4g}] m\n",
+                    s.scene.kind, s.scene.lo.x(), s.scene.lo.y(), s.scene.lo.z(), s.scene.hi.x(),
+                    s.scene.hi.y(), s.scene.hi.z());
+    out += fmt::format("lattice: {} × {} × {} = {:.4g} cells\n", s.nx, s.ny, s.nz,
+                       double(s.nx) * s.ny * s.nz);
     if (s.mud)
-        out += fmt::format("mud: {}\n  reference viscosity {:.4g} Pa·s at the characteristic shear rate U/L = {:.4g} 1/s\n",
-                           rheology::format(*s.mud), s.converter_input.viscosity, s.reference_shear_rate);
+        out += fmt::format(
+            "mud: {}\n  reference viscosity {:.4g} Pa·s at the characteristic shear rate U/L = "
+            "{:.4g} 1/s\n",
+            rheology::format(*s.mud), s.converter_input.viscosity, s.reference_shear_rate);
     out += conv.summary();
     if (s.scene.aperture > 0)
         out += fmt::format("  cells across the aperture: {:.3g}\n", s.scene.aperture / conv.dx());
@@ -81,4 +93,4 @@ std::string describe(const LatticeSetup& s, const units::Converter& conv) {
     return out;
 }
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

@@ -1,25 +1,29 @@
 #pragma once
-// The fluid–grain coupling of one fluid step, as the coupled driver (run_coupled.hpp) sees it.
+// The fluid–grain coupling of one fluid step, as the coupled loop (app/run_coupled.hpp) sees it.
 // Two kinds register themselves with BRIDGELB_COUPLER: "resolved" (immersed boundary,
-// coupler_resolved.cpp) and "unresolved" (drag-based CFD-DEM, the unresolved module's adapter).
+// coupler_resolved.cpp) and "unresolved" (drag-based CFD-DEM, coupler_unresolved.cpp).
 //
-// Per fluid step of Δt = converter dt the driver calls
+// Per fluid step of Δt = converter dt the loop calls
 //   before_fluid(dem)            coupling forces for the coming step from the grains' state;
 //   fluid_step()                 one lattice-Boltzmann step of the coupler's own fluid;
 //   after_fluid(dem, F, T)       hydrodynamic force and torque on every grain (grains still
 //                                where before_fluid saw them);
-// then advances the DEM over Δt with F, T (plus buoyancy, see loads_include_buoyancy) held
-// fixed, removes grains at outlets, inserts new ones, and calls grains_changed(dem) whenever
-// the particle set changed (indices follow the DEM's insertion order).
+//   grain_loads(dem, F, T, …)    the loads the DEM holds fixed over the step (what the mode adds
+//                                to F, T: buoyancy, virtual mass);
+// then advances the DEM over Δt in its substeps, asking add_substep_loads before each one when
+// has_substep_loads() (the resolved lubrication), removes grains at outlets, inserts new ones,
+// and calls grains_changed(dem) whenever the particle set changed (indices follow the DEM's
+// insertion order). Nothing in the loop depends on which kind it drives.
 //
 // Everything that crosses this interface is SI (m, s, kg, N); lattice units stay inside the
 // coupler (architecture.md: "lattice units stay inside lbm/, the rheology policies and the
-// coupling"). A coupler owns its fluid because the two kinds step different fluids
-// (lbm::Fluid with a viscosity policy; unresolved::PorousFluid).
-//
-// Stability of this header: additive changes only (the unresolved adapter builds against it).
+// coupling"). A coupler owns its fluid (an lbm::Fluid; the unresolved kind switches on its
+// porous formulation) because the two kinds step it differently.
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -27,16 +31,19 @@
 #include <utility>
 #include <vector>
 
-#include "bridgelb/app/setup.hpp"
 #include "bridgelb/config/case.hpp"
 #include "bridgelb/core/vec3.hpp"
+#include "bridgelb/coupling/setup.hpp"
 #include "bridgelb/dem/system.hpp"
 #include "bridgelb/io/hdf5.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/units/converter.hpp"
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
+
+/// Signed distance (m) of a point to the walls the grains see (< 0 in the open).
+using WallDistance = std::function<double(const Vec3&)>;
 
 /// What a coupler is built from. The references outlive the coupler.
 struct CouplerInput {
@@ -44,12 +51,19 @@ struct CouplerInput {
     const LatticeSetup& setup;
     const units::Converter& conv;
     dem::System& dem;
-    double d_min = 0;  ///< smallest grain diameter the run can hold (insertion + injection), m
-    double d_max = 0;  ///< largest, m
+    double d_min = 0;    ///< smallest grain diameter the run can hold (insertion + injection), m
+    double d_max = 0;    ///< largest, m
+    int substeps = 1;    ///< DEM substeps per fluid step
+    WallDistance walls;  ///< the grains' walls (scene and wall faces); empty: none
 };
 
+/// Per grain id, the fluid part of the last step's velocity change, linear and angular
+/// (m/s, 1/s): the memory of the virtual mass (ibm/split_virtual_mass.hpp). The loop keeps it
+/// (it checkpoints it and forgets grains that leave); a coupler without virtual mass ignores it.
+using VirtualMassMemory = std::map<std::int64_t, std::pair<Vec3, Vec3>>;
+
 class Coupler {
-public:
+  public:
     virtual ~Coupler() = default;
     /// "resolved" or "unresolved" (the simulation.mode it serves).
     virtual std::string mode() const = 0;
@@ -61,14 +75,31 @@ public:
     /// One fluid step; returns how many cells clamped their viscosity (low, high) this step.
     virtual std::array<long long, 2> fluid_step() = 0;
     /// Hydrodynamic force (N) and torque (N·m) on each grain, sized dem.particles().size().
-    virtual void after_fluid(const dem::System& dem, std::span<Vec3> force, std::span<Vec3> torque) = 0;
-    /// true: the loads already contain buoyancy (−V_p ∇P̄ with ∇P̄ = ρ_f g); false: the
-    /// driver adds −ρ_f V_p g to each grain, since the lattice carries only the dynamic pressure.
-    virtual bool loads_include_buoyancy() const { return false; }
-    /// true: the driver applies coupling.virtual_mass, the explicit grain update's
-    /// stabilisation of the resolved mode (Schwarz et al. 2015); false: the coupler's loads
-    /// are complete without it (the unresolved mode: implicit drag, Eq. 7 of the study).
-    virtual bool uses_virtual_mass() const { return true; }
+    virtual void after_fluid(const dem::System& dem, std::span<Vec3> force,
+                             std::span<Vec3> torque) = 0;
+    /// The loads (N, N·m) the DEM holds fixed over the coming substeps, from the hydrodynamic
+    /// loads force/torque of after_fluid; fext/text sized as the particles. Default: the
+    /// hydrodynamic loads as they are (the unresolved kind: its loads hold the buoyancy,
+    /// −V_p ∇P̄ with ∇P̄ = ρ_f g, and its implicit drag needs no virtual mass). The resolved
+    /// kind adds the buoyancy −ρ_f V_p g (the lattice carries only the dynamic pressure) and
+    /// the virtual mass of coupling.virtual_mass with its memory in `memory`.
+    virtual void grain_loads(const dem::System& dem, std::span<const Vec3> force,
+                             std::span<const Vec3> torque, VirtualMassMemory& memory,
+                             std::span<Vec3> fext, std::span<Vec3> text) const {
+        (void)dem, (void)memory;
+        std::copy(force.begin(), force.end(), fext.begin());
+        std::copy(torque.begin(), torque.end(), text.begin());
+    }
+    /// true: loads that follow the grains within a fluid step (the resolved lubrication of
+    /// the gaps below the lattice's resolution), recomputed at every DEM substep; the loop
+    /// then runs the substeps one at a time. false: the substeps run in one DEM call.
+    virtual bool has_substep_loads() const { return false; }
+    /// Once per fluid step, before its substeps.
+    virtual void begin_substeps() {}
+    /// Adds the loads of the coming substep to fext (which holds grain_loads' fixed loads).
+    virtual void add_substep_loads(const dem::System& dem, std::span<Vec3> fext) {
+        (void)dem, (void)fext;
+    }
 
     // ---- what the driver reads (SI) --------------------------------------------------------
     /// Outward volume flux through domain face f (0 x_min … 5 x_max, as kFaceNames), m³/s.
@@ -87,8 +118,10 @@ public:
     virtual void fill_frame(const dem::System& dem, io::ImageData& img) const = 0;
     /// Pressure (Pa, the dynamic pressure the fluid solves for) and flags (≠ 0: solid) of every
     /// cell, laid out as lbm::Fluid::fill_density: the study's pressure drop across the fracture.
-    virtual void fill_pressure(std::vector<double>& pressure, std::vector<std::uint8_t>& flags) const = 0;
-    /// Mode-specific entries of the run's JSON summary (coupling parameters, clamp counts).
+    virtual void fill_pressure(std::vector<double>& pressure,
+                               std::vector<std::uint8_t>& flags) const = 0;
+    /// Mode-specific entries of the run's JSON summary (coupling parameters, clamp counts,
+    /// the "lubrication" entry).
     virtual void summarise(nlohmann::json& summary) const { (void)summary; }
     /// Stability bound of the resolved forcing at the last step (ibm::MultiDirectForcing::gain:
     /// above 2 its sweeps amplify the slip) and the centre (m) of the grain it belongs to;
@@ -112,16 +145,17 @@ using CouplerCheck = void (*)(const CouplerInput&);
 
 /// Registers a coupling kind; returns true so it can initialise a static.
 bool register_coupler(const std::string& mode, CouplerFactory make, CouplerCheck check);
-/// InputError naming simulation.mode when no coupler of that mode is linked in.
+/// InputError naming simulation.mode when no coupler of that mode is linked in (the check
+/// runs first).
 std::unique_ptr<Coupler> make_coupler(const std::string& mode, const CouplerInput& in);
 void check_coupler(const std::string& mode, const CouplerInput& in);
 bool has_coupler(const std::string& mode);
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling
 
 #define BRIDGELB_COUPLER_CAT2(a, b) a##b
 #define BRIDGELB_COUPLER_CAT(a, b) BRIDGELB_COUPLER_CAT2(a, b)
 /// In a coupler's .cpp: BRIDGELB_COUPLER("unresolved", make_fn, check_fn);
-#define BRIDGELB_COUPLER(mode, make, check)                                                     \
-    [[maybe_unused]] static const bool BRIDGELB_COUPLER_CAT(bridgelb_coupler_, __LINE__) =      \
-        ::bridgelb::app::register_coupler(mode, make, check)
+#define BRIDGELB_COUPLER(mode, make, check)                                                \
+    [[maybe_unused]] static const bool BRIDGELB_COUPLER_CAT(bridgelb_coupler_, __LINE__) = \
+        ::bridgelb::coupling::register_coupler(mode, make, check)

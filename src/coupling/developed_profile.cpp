@@ -1,11 +1,12 @@
-#include "bridgelb/app/developed_profile.hpp"
+#include "bridgelb/coupling/developed_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 
-std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int na, int nb, double mean) {
+std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int na, int nb,
+                                      double mean) {
     std::vector<double> u(std::size_t(na) * nb, 0.0);
     auto at = [&](int a, int b) -> double {
         if (a < 0 || b < 0 || a >= na || b >= nb || !fluid[a + std::size_t(na) * b]) return 0.0;
@@ -24,14 +25,16 @@ std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int n
                 const int da[4] = {1, -1, 0, 0}, db[4] = {0, 0, 1, -1};
                 for (int k = 0; k < 4; ++k) {
                     int a2 = a + da[k], b2 = b + db[k];
-                    bool inside = a2 >= 0 && b2 >= 0 && a2 < na && b2 < nb && fluid[a2 + std::size_t(na) * b2];
+                    bool inside = a2 >= 0 && b2 >= 0 && a2 < na && b2 < nb &&
+                                  fluid[a2 + std::size_t(na) * b2];
                     sum += inside ? at(a2, b2) : -u[i];
                 }
                 // Solve the stencil for u_i, counting the ghost terms −u_i on the left side.
                 int walls = 0;
                 for (int k = 0; k < 4; ++k) {
                     int a2 = a + da[k], b2 = b + db[k];
-                    walls += !(a2 >= 0 && b2 >= 0 && a2 < na && b2 < nb && fluid[a2 + std::size_t(na) * b2]);
+                    walls += !(a2 >= 0 && b2 >= 0 && a2 < na && b2 < nb &&
+                               fluid[a2 + std::size_t(na) * b2]);
                 }
                 double sum_inside = sum + walls * u[i];
                 double target = (sum_inside + 1.0) / (4.0 + walls);
@@ -52,4 +55,4 @@ std::vector<double> developed_profile(std::span<const std::uint8_t> fluid, int n
     return u;
 }
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

@@ -1,4 +1,4 @@
-#include "bridgelb/app/coupler.hpp"
+#include "bridgelb/coupling/coupler.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 
 #include "bridgelb/core/error.hpp"
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 namespace {
 
 struct Kind {
@@ -24,8 +24,9 @@ const Kind& find(const std::string& mode) {
     if (it == registry().end()) {
         std::string known;
         for (auto& [m, k] : registry()) known += (known.empty() ? "" : ", ") + m;
-        throw InputError(fmt::format("simulation.mode = \"{}\": this build has no {} coupling (coupled modes built in: {})",
-                                     mode, mode, known.empty() ? "none" : known));
+        throw InputError(fmt::format(
+            "simulation.mode = \"{}\": this build has no {} coupling (coupled modes built in: {})",
+            mode, mode, known.empty() ? "none" : known));
     }
     return it->second;
 }
@@ -48,6 +49,8 @@ void check_coupler(const std::string& mode, const CouplerInput& in) {
     if (k.check) k.check(in);
 }
 
-bool has_coupler(const std::string& mode) { return registry().count(mode) > 0; }
+bool has_coupler(const std::string& mode) {
+    return registry().count(mode) > 0;
+}
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

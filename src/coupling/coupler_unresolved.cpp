@@ -1,31 +1,34 @@
-#include "bridgelb/unresolved/run_adapter.hpp"
+#include "bridgelb/coupling/coupler_unresolved.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "bridgelb/app/fluid_setup.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/io/checkpoint.hpp"
+#include "bridgelb/rheology/lattice.hpp"
 #include "bridgelb/rheology/mapping.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
 #include "bridgelb/unresolved/options.hpp"
-#include "bridgelb/io/checkpoint.hpp"
-#include "bridgelb/rheology/lattice.hpp"
 
-namespace bridgelb::unresolved {
+namespace bridgelb::coupling {
 namespace {
 
-class UnresolvedCoupler final : public app::Coupler {
-public:
-    explicit UnresolvedCoupler(const app::CouplerInput& in)
-        : conv_(in.conv), origin_(in.setup.origin), opt_(read_options(in.c, in.conv.dx(), in.d_max)),
-          fs_(app::make_fluid(in.c, in.setup, in.conv)), cpl_(opt_.coupling) {
+class UnresolvedCoupler final : public Coupler {
+  public:
+    explicit UnresolvedCoupler(const CouplerInput& in)
+        : conv_(in.conv),
+          origin_(in.setup.origin),
+          opt_(unresolved::read_options(in.c, in.conv.dx(), in.d_max)),
+          fs_(make_fluid(in.c, in.setup, in.conv)),
+          cpl_(opt_.coupling) {
         // The case's fluid as every mode builds it (faces, Bouzidi walls, collision), with the
         // volume-averaged formulation of Guo & Zhao (2002) switched on.
         auto& fl = *fs_.fluid;
         fl.enable_porous();
-        mud_ = app::mud_on_lattice(in.setup, conv_);
+        mud_ = mud_on_lattice(in.setup, conv_);
         local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(in.setup.mud->law);
         if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
         // ∇P̄ = ρ_f g: the fluid gets −∇P̄ + ρ_f ε g (+ the case's driving body force)
@@ -52,7 +55,7 @@ public:
     void before_fluid(const dem::System& dem) override {
         load_grains(dem);
         vprev_ = dem.particles().v;
-        GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_};
+        unresolved::GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_};
         cpl_.before_fluid(*fs_.fluid, gv, gradp_, grav_);  // ρ_lat = 1: ρ_f ε g = ε g_lat
     }
 
@@ -71,7 +74,8 @@ public:
         return clamp;
     }
 
-    void after_fluid(const dem::System& dem, std::span<Vec3> force, std::span<Vec3> torque) override {
+    void after_fluid(const dem::System& dem, std::span<Vec3> force,
+                     std::span<Vec3> torque) override {
         const std::size_t n = dem.particles().size();
         flat_.resize(n);
         cpl_.after_fluid(*fs_.fluid, flat_);
@@ -84,12 +88,13 @@ public:
         have_prev_ = vprev_.size() == n;
     }
 
-    bool loads_include_buoyancy() const override { return true; }
-    // No virtual mass: Eq. 7 of the study keeps drag, pressure gradient and viscous force, and
-    // the implicit drag already keeps light grains stable; the driver's explicit virtual-mass
-    // update (a resolved-mode stabilisation) fed back through the contact-force estimate of
-    // load_grains and made light SMP grains diverge (docs/theory/unresolved.md).
-    bool uses_virtual_mass() const override { return false; }
+    // grain_loads: the base class's, the hydrodynamic loads as they are. They hold the
+    // buoyancy (−V_p ∇P̄ with ∇P̄ = ρ_f g, in the pressure-gradient force), and no virtual mass
+    // is added: Eq. 7 of the study keeps drag, pressure gradient and viscous force, and the
+    // implicit drag already keeps light grains stable; the resolved mode's explicit
+    // virtual-mass update fed back through the contact-force estimate of load_grains and made
+    // light SMP grains diverge (docs/theory/unresolved.md). No substep loads: the drag law
+    // holds no gaps (coupling.lubrication does not apply).
 
     double outflow(int face) const override {
         const auto& fl = *fs_.fluid;
@@ -99,13 +104,16 @@ public:
         return conv_.to_si_volume_flux(hi ? q : -q);
     }
 
-    lbm::Health check_health(double u_limit) const override { return fs_.fluid->check_health(u_limit); }
+    lbm::Health check_health(double u_limit) const override {
+        return fs_.fluid->check_health(u_limit);
+    }
 
     Vec3 fluid_velocity(const Vec3& x) const override {
         const auto& fl = *fs_.fluid;
         const Vec3 p = (x - origin_) / conv_.dx();
         const int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
-        if (!fl.grid().interior(c[0], c[1], c[2]) || !fl.is_fluid(c[0], c[1], c[2])) return Vec3::Zero();
+        if (!fl.grid().interior(c[0], c[1], c[2]) || !fl.is_fluid(c[0], c[1], c[2]))
+            return Vec3::Zero();
         const auto l = fl.grid().linear(c[0], c[1], c[2]);
         const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
         const auto U = fl.porous_velocity();
@@ -127,19 +135,20 @@ public:
         const auto& fl = *fs_.fluid;
         const std::size_t C = std::size_t(fl.grid().interior_cells());
         const std::size_t first = img.fields.size();
-        app::append_flow_fields(fl, conv_, img.fields);
+        append_flow_fields(fl, conv_, img.fields);
         img.fields[first].name = "superficial velocity [m/s]";  // U = ε u in this mode
         io::ImageField eps{"void fraction [1]", 1, std::vector<double>(C)};
         const auto E = fl.void_fraction();
         const auto flags = fl.flags();
         for (std::size_t l = 0; l < C; ++l) eps.values[l] = flags[l] == lbm::kFluid ? E[l] : 0.0;
         img.fields.push_back(std::move(eps));
-        if (local_) app::append_rheology_fields(fl, conv_, img.fields);
+        if (local_) append_rheology_fields(fl, conv_, img.fields);
         img.flags.resize(C);
         fl.fill_flags(img.flags);
     }
 
-    void fill_pressure(std::vector<double>& pressure, std::vector<std::uint8_t>& flags) const override {
+    void fill_pressure(std::vector<double>& pressure,
+                       std::vector<std::uint8_t>& flags) const override {
         const auto& fl = *fs_.fluid;
         const std::size_t n = std::size_t(fl.grid().interior_cells());
         pressure.resize(n), flags.resize(n);
@@ -150,7 +159,7 @@ public:
 
     void summarise(nlohmann::json& j) const override {
         const auto& o = cpl_.options();
-        j["unresolved"] = {{"drag", drag_law_name(o.law)},
+        j["unresolved"] = {{"drag", unresolved::drag_law_name(o.law)},
                            {"kernel_width_m", o.kernel_width * conv_.dx()},
                            {"kernel_width_cells", o.kernel_width},
                            {"void_fraction_clamp", {o.eps_min, o.eps_max}},
@@ -158,6 +167,7 @@ public:
                            {"viscous_force", o.viscous_force},
                            {"viscosity_clamped_cells_low", clamped_total_[0]},
                            {"viscosity_clamped_cells_high", clamped_total_[1]}};
+        j["lubrication"] = {{"enabled", false}};
     }
 
     // Checkpoints: the fluid with its porous state (populations, ω, ε, K and the U of the last
@@ -203,19 +213,19 @@ public:
         clamped_total_ = {cl[0], cl[1]};
     }
 
-private:
-  static std::vector<double> flatten(const std::vector<Vec3>& v) {
-      std::vector<double> out(3 * v.size());
-      for (std::size_t i = 0; i < v.size(); ++i)
-          for (int a = 0; a < 3; ++a) out[3 * i + a] = v[i][a];
-      return out;
-  }
-  static std::vector<Vec3> unflatten(const std::vector<double>& v) {
-      std::vector<Vec3> out(v.size() / 3);
-      for (std::size_t i = 0; i < out.size(); ++i)
-          out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-      return out;
-  }
+  private:
+    static std::vector<double> flatten(const std::vector<Vec3>& v) {
+        std::vector<double> out(3 * v.size());
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (int a = 0; a < 3; ++a) out[3 * i + a] = v[i][a];
+        return out;
+    }
+    static std::vector<Vec3> unflatten(const std::vector<double>& v) {
+        std::vector<Vec3> out(v.size() / 3);
+        for (std::size_t i = 0; i < out.size(); ++i)
+            out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        return out;
+    }
 
     void load_grains(const dem::System& dem) {
         const auto& p = dem.particles();
@@ -223,7 +233,8 @@ private:
         have_prev_ = have_prev_ && vprev_.size() == n && fprev_.size() == n;
         const double dx = conv_.dx(), mscale = 1.0 / (conv_.density() * dx * dx * dx);
         const double fscale = conv_.to_si_force(1.0);
-        xl_.resize(n), vl_.resize(n), other_.resize(n), dl_.resize(n), ml_.resize(n), fixed_.resize(n);
+        xl_.resize(n), vl_.resize(n), other_.resize(n), dl_.resize(n), ml_.resize(n),
+            fixed_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
             xl_[i] = (p.x[i] - origin_) / dx;
             for (int a = 0; a < 3; ++a) vl_[i][a] = conv_.to_lattice_velocity(p.v[i][a]);
@@ -233,16 +244,17 @@ private:
             // had): the known forces of the implicit drag's velocity prediction, so a grain resting
             // on a wall is not predicted to fall (cfd_dem.cpp does the same)
             other_[i] = ml_[i] * grav_;
-            if (have_prev_) other_[i] = (p.m[i] * (p.v[i] - vprev_[i]) / conv_.dt() - fprev_[i]) / fscale;
+            if (have_prev_)
+                other_[i] = (p.m[i] * (p.v[i] - vprev_[i]) / conv_.dt() - fprev_[i]) / fscale;
             fixed_[i] = p.fixed[i];
         }
     }
 
     const units::Converter& conv_;
     Vec3 origin_;
-    CaseOptions opt_;
-    app::FluidSetup fs_;
-    Coupling cpl_;
+    unresolved::CaseOptions opt_;
+    FluidSetup fs_;
+    unresolved::Coupling cpl_;
     std::optional<rheology::LatticeMap> mud_;
     bool local_ = false;
     Vec3 gradp_ = Vec3::Zero(), grav_ = Vec3::Zero();
@@ -256,8 +268,8 @@ private:
 
 }  // namespace
 
-void check_unresolved_case(const app::CouplerInput& in) {
-    (void)read_options(in.c, in.conv.dx(), in.d_max);
+void check_unresolved_case(const CouplerInput& in) {
+    (void)unresolved::read_options(in.c, in.conv.dx(), in.d_max);
     const auto& c = in.c;
     if (c.has("coupling.virtual_mass") && c.real("coupling.virtual_mass") > 0)
         c.fail("coupling.virtual_mass",
@@ -272,10 +284,10 @@ void check_unresolved_case(const app::CouplerInput& in) {
                    c.real("coupling.virtual_mass")));
 }
 
-std::unique_ptr<app::Coupler> make_unresolved_coupler(const app::CouplerInput& in) {
+std::unique_ptr<Coupler> make_unresolved_coupler(const CouplerInput& in) {
     return std::make_unique<UnresolvedCoupler>(in);
 }
 
 BRIDGELB_COUPLER("unresolved", make_unresolved_coupler, check_unresolved_case);
 
-}  // namespace bridgelb::unresolved
+}  // namespace bridgelb::coupling

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "bridgelb/app/setup.hpp"
+#include "bridgelb/coupling/setup.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 
-namespace bridgelb::app {
+namespace bridgelb::coupling {
 
 struct FluidSetup {
     std::unique_ptr<lbm::Fluid<double>> fluid;
@@ -29,4 +29,4 @@ void append_rheology_fields(const lbm::Fluid<double>& fl, const units::Converter
 
 inline constexpr const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
-}  // namespace bridgelb::app
+}  // namespace bridgelb::coupling

@@ -1,0 +1,361 @@
+// The resolved coupler: every grain a sphere on the lattice, coupled by the immersed boundary
+// (ibm::ResolvedCoupling: multi-direct forcing, Breugem 2012; loads from the marker forces
+// and the enclosed-fluid momentum). The one place of the resolved mode that converts between
+// the DEM's SI and the lattice: positions x_lat = (x − origin)/dx − ½ (cell centres at integer
+// coordinates), velocities u dt/dx, forces F ρ dx⁴/dt², torques T ρ dx⁵/dt². The grains'
+// loads of the mode live here too: buoyancy and virtual mass (grain_loads) and the lubrication
+// of the gaps below the lattice's resolution, per DEM substep (ibm/lubrication_loads.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/ibm/coupling.hpp"
+#include "bridgelb/ibm/hydrodynamic_radius.hpp"
+#include "bridgelb/ibm/lubrication_loads.hpp"
+#include "bridgelb/ibm/motion.hpp"
+#include "bridgelb/ibm/split_virtual_mass.hpp"
+#include "bridgelb/io/checkpoint.hpp"
+#include "bridgelb/rheology/lattice.hpp"
+#include "bridgelb/rheology/mapping.hpp"
+
+namespace bridgelb::coupling {
+namespace {
+
+class ResolvedCoupler final : public Coupler {
+  public:
+    explicit ResolvedCoupler(const CouplerInput& in)
+        : s_(in.setup),
+          conv_(in.conv),
+          fs_(make_fluid(in.c, in.setup, in.conv)),
+          cp_(forcing_params(in.c)) {
+        auto& fl = *fs_.fluid;
+        mud_ = mud_on_lattice(s_, conv_);
+        local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(s_.mud->law);
+        if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
+        internal_ = in.c.flag("coupling.internal_momentum");
+        mass0_ = fl.total_mass();
+        rho_f_ = in.c.real("fluid.density");
+        gravity_ = in.dem.params().gravity;
+        cv_ = in.c.real("coupling.virtual_mass");
+        if (in.c.flag("coupling.lubrication")) setup_lubrication(in);
+    }
+
+    std::string mode() const override { return "resolved"; }
+
+    void grains_changed(const dem::System& dem) override {
+        to_bodies(dem);
+        cp_.initialise(*fs_.fluid, bodies_);
+    }
+
+    void before_fluid(const dem::System& dem) override {
+        to_bodies(dem);
+        cp_.before_fluid(*fs_.fluid, bodies_);
+    }
+
+    std::array<long long, 2> fluid_step() override {
+        auto& fl = *fs_.fluid;
+        if (!local_) {
+            fl.step();
+            return {0, 0};
+        }
+        std::array<long long, 2> clamp{0, 0};
+        rheology::visit(mud_->policy, [&](const auto& visc) {
+            auto st = fl.step(visc);
+            clamp = {st.clamped_low, st.clamped_high};
+        });
+        return clamp;
+    }
+
+    void after_fluid(const dem::System&, std::span<Vec3> force, std::span<Vec3> torque) override {
+        const std::size_t n = bodies_.size();
+        fl_force_.resize(n), fl_torque_.resize(n);
+        cp_.after_fluid(*fs_.fluid, bodies_, fl_force_, fl_torque_, internal_);
+        const double dx = conv_.dx(), dt = conv_.dt(), rho = conv_.density();
+        const double fs = rho * dx * dx * dx * dx / (dt * dt), ts = fs * dx;
+        for (std::size_t i = 0; i < n && i < force.size(); ++i) {
+            force[i] = fs * Vec3(fl_force_[i][0], fl_force_[i][1], fl_force_[i][2]);
+            torque[i] = ts * Vec3(fl_torque_[i][0], fl_torque_[i][1], fl_torque_[i][2]);
+        }
+    }
+
+    // The lattice carries only the dynamic pressure, so each grain gets the buoyancy −ρ_f V g
+    // explicitly. Virtual mass (Schwarz et al. 2015) on the fluid loads only
+    // (ibm/split_virtual_mass.hpp): (m + C_V ρ_f V) δv = (F_h + F_b + m g) Δt + C_V ρ_f V δv_prev,
+    // applied as the extra load C_V ρ_f V (δv_prev − δv)/Δt; contacts and lubrication act on
+    // the grain's own mass inside the substeps, and the lagged δv_prev is the fluid part of the
+    // last step's velocity change, never the contacts' share (feeding that back pumped the
+    // grains' vibration on their contacts: quickstart seed 2, docs/study.md §1).
+    void grain_loads(const dem::System& dem, std::span<const Vec3> fh, std::span<const Vec3> th,
+                     VirtualMassMemory& memory, std::span<Vec3> fext,
+                     std::span<Vec3> text) const override {
+        const auto& P = dem.particles();
+        const double dt = conv_.dt();
+        const Vec3 g = gravity_;
+        for (std::size_t i = 0; i < P.size(); ++i) {
+            const double vol = 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
+            Vec3 f = fh[i], t = th[i];
+            f -= rho_f_ * vol * g;
+            // C_V < 0: the per-grain default of ibm/motion.hpp (stable for ρ_p/ρ_f 0.3 … 10).
+            const double cvi = cv_ < 0 ? ibm::auto_virtual_mass(P.m[i] / (vol * rho_f_)) : cv_;
+            if (cvi > 0 && !P.fixed[i]) {
+                // Eigen vectors are not zeroed by default: a new grain starts with no history.
+                auto& mem = memory.try_emplace(P.id[i], Vec3::Zero(), Vec3::Zero()).first->second;
+                const double m = P.m[i], ma = cvi * rho_f_ * vol;
+                const double I = 1.0 / P.inv_i[i], ia = cvi * rho_f_ / (m / vol) * I;
+                const auto lin = ibm::split_virtual_mass<Vec3>(f + m * g, mem.first, m, ma, dt);
+                const auto rot = ibm::split_virtual_mass<Vec3>(t, mem.second, I, ia, dt);
+                f += lin.extra_load, t += rot.extra_load;
+                mem = {lin.dv, rot.dv};
+            }
+            fext[i] = f, text[i] = t;
+        }
+    }
+
+    // Lubrication, once per DEM substep from that substep's gaps and approach speeds.
+    bool has_substep_loads() const override { return lub_.has_value(); }
+    void begin_substeps() override {
+        if (lub_)
+            lub_->invalidate();  // candidates built at each fluid step: a restart repeats them
+    }
+    void add_substep_loads(const dem::System& dem, std::span<Vec3> fext) override {
+        if (!lub_) return;
+        const auto& P = dem.particles();
+        lub_->add({P.x, P.v, P.r, P.m}, walls_, gap_viscosity_, fext);
+        lub_pair_substeps_ += (long long)lub_->active_pairs();
+        lub_wall_substeps_ += (long long)lub_->active_walls();
+    }
+
+    double outflow(int f) const override {
+        const int axis = f / 2, n[3] = {s_.nx, s_.ny, s_.nz};
+        const double q = fs_.fluid->volume_flux(axis, (f % 2) ? n[axis] - 1 : 0);
+        return conv_.to_si_volume_flux((f % 2) ? q : -q);
+    }
+
+    lbm::Health check_health(double u_limit) const override {
+        return fs_.fluid->check_health(u_limit);
+    }
+
+    Vec3 fluid_velocity(const Vec3& x) const override {
+        const Vec3 l = (x - s_.origin) / conv_.dx();
+        const int i = int(std::floor(l.x())), j = int(std::floor(l.y())),
+                  k = int(std::floor(l.z()));
+        if (i < 0 || j < 0 || k < 0 || i >= s_.nx || j >= s_.ny || k >= s_.nz) return Vec3::Zero();
+        if (!fs_.fluid->is_fluid(i, j, k)) return Vec3::Zero();
+        auto u = fs_.fluid->velocity(i, j, k);
+        return Vec3(conv_.to_si_velocity(u[0]), conv_.to_si_velocity(u[1]),
+                    conv_.to_si_velocity(u[2]));
+    }
+
+    Vec3 fluid_momentum() const override {
+        auto m = fs_.fluid->total_momentum();
+        const double dx = conv_.dx(), sc = conv_.density() * dx * dx * dx * dx / conv_.dt();
+        return sc * Vec3(m[0], m[1], m[2]);
+    }
+
+    double mass_drift() const override { return fs_.fluid->total_mass() / mass0_ - 1.0; }
+    std::int64_t fluid_cells() const override { return fs_.fluid->fluid_cells(); }
+
+    void fill_frame(const dem::System& dem, io::ImageData& img) const override {
+        const auto& fl = *fs_.fluid;
+        const std::size_t n = std::size_t(s_.nx) * s_.ny * s_.nz;
+        append_flow_fields(fl, conv_, img.fields);
+        io::ImageField phi{"solid fraction", 1, std::vector<double>(n)};
+        std::vector<ibm::Body> bodies = bodies_of(dem);
+        ibm::fill_solid_fraction(fl, std::span<const ibm::Body>(bodies), phi.values);
+        img.fields.push_back(std::move(phi));
+        if (local_) append_rheology_fields(fl, conv_, img.fields);
+        img.flags.resize(n);
+        fl.fill_flags(img.flags);
+    }
+
+    void fill_pressure(std::vector<double>& pressure,
+                       std::vector<std::uint8_t>& flags) const override {
+        const auto& fl = *fs_.fluid;
+        const std::size_t n = std::size_t(s_.nx) * s_.ny * s_.nz;
+        pressure.resize(n), flags.resize(n);
+        fl.fill_density(pressure);
+        for (double& v : pressure) v = conv_.lattice_density_to_pressure(v);
+        fl.fill_flags(flags);
+    }
+
+    void summarise(nlohmann::json& j) const override {
+        j["coupling"]["forcing_sweeps"] = cp_.forcing().params().sweeps;
+        j["coupling"]["internal_momentum"] = internal_;
+        j["coupling"]["markers"] = cp_.forcing().markers();
+        if (mud_) {
+            j["rheology"] = rheology::to_json(*s_.mud);
+            j["rheology_lattice"] = rheology::to_json(*mud_);
+        }
+        j["lubrication"] = {{"enabled", lub_.has_value()}};
+        if (lub_)
+            j["lubrication"].update(
+                {{"cutoff_dx", lub_->settings().cutoff / conv_.dx()},
+                 {"film_offset_dx", lub_->settings().film_offset / conv_.dx()},
+                 {"wall_cutoff_dx", lub_->settings().wall_cutoff / conv_.dx()},
+                 {"wall_film_offset_dx", lub_->settings().wall_film_offset / conv_.dx()},
+                 {"wall_reference_radius_dx", lub_->settings().wall_reference_radius / conv_.dx()},
+                 {"range_dx", lub_->settings().range / conv_.dx()},
+                 {"hydrodynamic_offset_dx", lub_->settings().offset / conv_.dx()},
+                 {"viscosity_range_pa_s", {mu_lo_, mu_hi_}},
+                 {"pair_gap_substeps", lub_pair_substeps_},
+                 {"wall_gap_substeps", lub_wall_substeps_}});
+    }
+
+    std::pair<double, Vec3> forcing_gain() const override {
+        const auto g = cp_.forcing().gain();
+        if (g.body < 0 || std::size_t(g.body) >= bodies_.size()) return {g.value, Vec3::Zero()};
+        const auto& x = bodies_[std::size_t(g.body)].x;
+        return {g.value, s_.origin + conv_.dx() * (Vec3(x[0], x[1], x[2]) + Vec3::Constant(0.5))};
+    }
+
+  private:
+    static ibm::ForcingParams forcing_params(const config::Case& c) {
+        ibm::ForcingParams p;
+        p.sweeps = int(c.integer("coupling.forcing_sweeps"));
+        return p;
+    }
+
+    std::vector<ibm::Body> bodies_of(const dem::System& dem) const {
+        const auto& P = dem.particles();
+        const double dx = conv_.dx(), dt = conv_.dt();
+        std::vector<ibm::Body> b(P.size());
+        for (std::size_t i = 0; i < P.size(); ++i) {
+            const Vec3 x = (P.x[i] - s_.origin) / dx - Vec3::Constant(0.5);
+            const Vec3 v = P.v[i] * (dt / dx), w = P.w[i] * dt;
+            b[i] = ibm::Body{
+                {x.x(), x.y(), x.z()}, {v.x(), v.y(), v.z()}, {w.x(), w.y(), w.z()}, P.r[i] / dx};
+        }
+        return b;
+    }
+
+    void to_bodies(const dem::System& dem) { bodies_ = bodies_of(dem); }
+
+    void setup_lubrication(const CouplerInput& in) {
+        const auto& conv = conv_;
+        const auto& c = in.c;
+        // (ε, h_c) of the calibration at the reference τ, unless the case sets them (≥ 0).
+        const ibm::LubricationParams cal = ibm::lubrication_calibration(conv.tau());
+        const double hc = c.real("coupling.lubrication_cutoff");
+        const double eps = c.real("coupling.lubrication_film_offset");
+        ibm::LubricationSettings ls;
+        ls.cutoff = (hc < 0 ? cal.cutoff : hc) * conv.dx();
+        ls.film_offset = (eps < 0 ? cal.film_offset : eps) * conv.dx();
+        // The wall gaps' own (ε_w, h_c,w) (validation lubrication-wall); the keys set both.
+        const ibm::LubricationParams cal_w = ibm::lubrication_wall_calibration(conv.tau());
+        ls.wall_cutoff = (hc < 0 ? cal_w.cutoff : hc) * conv.dx();
+        ls.wall_film_offset = (eps < 0 ? cal_w.film_offset : eps) * conv.dx();
+        ls.wall_reference_radius = eps < 0 ? ibm::kLubricationWallReferenceRadius * conv.dx() : 0.0;
+        ls.range = std::max({cal.range * conv.dx(), ls.cutoff, ls.wall_cutoff});
+        ls.offset = ibm::hydrodynamic_offset(conv.tau()) * conv.dx();
+        ls.dt = conv.dt() / in.substeps;
+        // Skin of one cell: a grain moving further in a fluid step stops the run (the loop).
+        lub_.emplace(ls, conv.dx());
+        // The viscosity of a gap: the mud's law at the film's shear rate, within the viscosity
+        // range the lattice applies (its clamp: a Bingham or power-law film at rest would
+        // otherwise be infinitely stiff); a Newtonian fluid's own.
+        const double mu_ref =
+            conv.density() * conv.to_si_kinematic_viscosity(conv.lattice_viscosity());
+        mu_lo_ = mu_hi_ = mu_ref;
+        if (mud_) {
+            mu_lo_ = conv.density() * conv.to_si_kinematic_viscosity(mud_->nu_min);
+            mu_hi_ = conv.density() * conv.to_si_kinematic_viscosity(mud_->nu_max);
+        }
+        const double lo = mu_lo_, hi = mu_hi_;
+        const auto* mud = s_.mud ? &*s_.mud : nullptr;
+        gap_viscosity_ = [mud, lo, hi, mu_ref](const Vec3&, double shear) {
+            if (!mud || lo == hi) return mu_ref;
+            return std::clamp(rheology::eta(mud->law, shear), lo, hi);
+        };
+        walls_ = in.walls ? ibm::PointField(in.walls)
+                          : ibm::PointField([](const Vec3&) { return -1e300; });
+    }
+
+  public:
+    // Checkpoints: the fluid (with the IB force field it last stepped with), the enclosed-fluid
+    // momenta of the previous step (the internal-momentum term differences them), mass0.
+    bool can_checkpoint() const override { return true; }
+    void save_state(io::h5::Location& g) const override {
+        auto fluid = g.create_group("fluid");
+        io::save_fluid(fluid, *fs_.fluid);
+        auto flat = [](const std::vector<ibm::V3>& v) {
+            std::vector<double> out;
+            for (auto& a : v) out.insert(out.end(), a.begin(), a.end());
+            return out;
+        };
+        g.write("enclosed_momentum", std::span<const double>(flat(cp_.enclosed_momentum())));
+        g.write("enclosed_angular_momentum",
+                std::span<const double>(flat(cp_.enclosed_angular_momentum())));
+        g.write("mass0", std::span<const double>(&mass0_, 1));
+    }
+    void load_state(const io::h5::Location& g) override {
+        io::load_fluid(g.group("fluid"), *fs_.fluid);
+        // Each step the forcing clears the cells it wrote the step before, then writes anew; a
+        // restarted forcing has no list of those cells, so the field it starts from must be the
+        // cleared one (it is the IB force alone: nothing else writes it).
+        if (fs_.fluid->has_force_field()) std::ranges::fill(fs_.fluid->force_field(), 0.0);
+        auto unflat = [](const std::vector<double>& v) {
+            std::vector<ibm::V3> out(v.size() / 3);
+            for (std::size_t i = 0; i < out.size(); ++i)
+                out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+            return out;
+        };
+        auto lin = unflat(g.read<double>("enclosed_momentum")),
+             ang = unflat(g.read<double>("enclosed_angular_momentum"));
+        if (lin.size() != bodies_.size() || ang.size() != bodies_.size())
+            throw InputError(fmt::format(
+                "{}: the coupling state holds {} grains, the DEM state {}: the file is damaged",
+                g.file_name(), lin.size(), bodies_.size()));
+        cp_.restore_enclosed(std::move(lin), std::move(ang));
+        mass0_ = g.read<double>("mass0").at(0);
+    }
+
+  private:
+    const LatticeSetup& s_;
+    const units::Converter& conv_;
+    FluidSetup fs_;
+    std::optional<rheology::LatticeMap> mud_;
+    bool local_ = false, internal_ = true;
+    ibm::ResolvedCoupling cp_;
+    std::vector<ibm::Body> bodies_;
+    std::vector<ibm::V3> fl_force_, fl_torque_;
+    double mass0_ = 1;
+    double rho_f_ = 0, cv_ = 0;
+    Vec3 gravity_ = Vec3::Zero();
+    std::optional<ibm::LubricationLoads> lub_;
+    ibm::GapViscosity gap_viscosity_;
+    ibm::PointField walls_;
+    double mu_lo_ = 0, mu_hi_ = 0;
+    // Gaps that carried a force, summed over substeps (this run segment: not checkpointed).
+    long long lub_pair_substeps_ = 0, lub_wall_substeps_ = 0;
+};
+
+// The resolution limit: below ~6 cells per diameter the regularised delta function smears
+// the boundary over a large part of the grain and the drag is off by tens of percent.
+void check_resolved(const CouplerInput& in) {
+    const double need = in.c.real("coupling.min_cells_per_diameter");
+    const double dx = in.conv.dx();
+    if (in.d_min > 0 && in.d_min < need * dx * (1 - 1e-9))
+        in.c.fail("lattice.dx", fmt::format("the smallest grain, d = {:.4g} mm, spans only {:.2f} "
+                                            "cells at dx = {:.4g} mm; the resolved "
+                                            "mode needs ≥ {:g} cells per diameter "
+                                            "(coupling.min_cells_per_diameter): set lattice.dx ≤ "
+                                            "{:.4g} mm, drop the small grains from the size "
+                                            "distribution, or use simulation.mode = "
+                                            "\"unresolved\"",
+                                            in.d_min * 1e3, in.d_min / dx, dx * 1e3, need,
+                                            in.d_min / need * 1e3));
+}
+
+std::unique_ptr<Coupler> make_resolved(const CouplerInput& in) {
+    return std::make_unique<ResolvedCoupler>(in);
+}
+
+}  // namespace
+
+BRIDGELB_COUPLER("resolved", make_resolved, check_resolved);
+
+}  // namespace bridgelb::coupling

@@ -38,6 +38,7 @@ if(BRIDGELB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+add_compile_definitions(BRIDGELB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Git version, stored in every output file.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -48,26 +49,90 @@ if(NOT BRIDGELB_GIT_VERSION)
 endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/bridgelb/version.hpp @ONLY)
 
-# Every module's sources live under src/<module>/; the library takes them all, so adding a
-# file never needs an edit here. The command-line entry point is kept out of the library.
-file(GLOB_RECURSE BRIDGELB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER BRIDGELB_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
+# ---- Modules ---------------------------------------------------------------------------------
+# One static library per folder under src/ (bridgelb_<module>), its sources globbed (adding a
+# file needs no edit here; re-run cmake). A module sees the headers of itself and of the
+# modules it depends on, nothing else: its include path is build/module_include/<module>, which
+# holds only bridgelb/<module> (a link to include/bridgelb/<module>), and the include paths of
+# its dependencies come with them (PUBLIC). An include of a module above it (or beside it, not
+# in DEPS) is a compile error, "No such file or directory" (docs/architecture.md, "Layers";
+# ctest layering.upward_include_fails). The graph, bottom up (docs/architecture.md shows it):
+set(BRIDGELB_MODULES core config units lbm geometry rheology dem ibm io study unresolved coupling app bench
+                     validation)
+set(BRIDGELB_DEPS_core)
+set(BRIDGELB_DEPS_config core)
+set(BRIDGELB_DEPS_units core)
+set(BRIDGELB_DEPS_lbm core)
+set(BRIDGELB_DEPS_geometry config lbm)
+set(BRIDGELB_DEPS_rheology config lbm)
+set(BRIDGELB_DEPS_dem config geometry)
+set(BRIDGELB_DEPS_ibm dem lbm)
+set(BRIDGELB_DEPS_io dem lbm)
+set(BRIDGELB_DEPS_study dem geometry)
+set(BRIDGELB_DEPS_unresolved config dem lbm units)
+set(BRIDGELB_DEPS_coupling config geometry ibm io rheology units unresolved)
+set(BRIDGELB_DEPS_app coupling io study)
+set(BRIDGELB_DEPS_bench ibm rheology units unresolved coupling)
+set(BRIDGELB_DEPS_validation app coupling ibm rheology units unresolved geometry)
 
-add_library(bridgelb_core STATIC ${BRIDGELB_SOURCES})
-target_include_directories(bridgelb_core PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(bridgelb_core PUBLIC BRIDGELB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(bridgelb_core PUBLIC
+# The command line (src/app/cli.cpp: run/check/validate/bench) and the entry point are the
+# executable's, above validation and bench, whose registries it reads; the rest of app/ is the
+# library the validations drive.
+set(BRIDGELB_EXE_SOURCES ${CMAKE_SOURCE_DIR}/src/app/main.cpp ${CMAKE_SOURCE_DIR}/src/app/cli.cpp)
+
+foreach(m ${BRIDGELB_MODULES})
+  set(inc ${CMAKE_BINARY_DIR}/module_include/${m})
+  file(MAKE_DIRECTORY ${inc}/bridgelb)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/include/bridgelb/${m} AND NOT EXISTS ${inc}/bridgelb/${m})
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/include/bridgelb/${m} ${inc}/bridgelb/${m} SYMBOLIC)
+  endif()
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${m}/*.cpp)
+  list(REMOVE_ITEM srcs ${BRIDGELB_EXE_SOURCES})
+  set(deps)
+  foreach(d ${BRIDGELB_DEPS_${m}})
+    list(APPEND deps bridgelb_${d})
+  endforeach()
+  if(srcs)
+    add_library(bridgelb_${m} STATIC ${srcs})
+    target_include_directories(bridgelb_${m} PUBLIC ${inc})
+    target_link_libraries(bridgelb_${m} PUBLIC ${deps})
+  else()  # header only
+    add_library(bridgelb_${m} INTERFACE)
+    target_include_directories(bridgelb_${m} INTERFACE ${inc})
+    target_link_libraries(bridgelb_${m} INTERFACE ${deps})
+  endif()
+endforeach()
+# Third-party libraries come with core, so every module may use them.
+target_link_libraries(bridgelb_core INTERFACE
   OpenMP::OpenMP_CXX Eigen3::Eigen hdf5::hdf5
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML
   tomlplusplus::tomlplusplus CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
+# The build's git version (bridgelb/version.hpp) is for what writes output files.
+target_include_directories(bridgelb_app PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
-# Validation cases, schema sections and benchmarks register themselves from static
-# initialisers; whole-archive linking keeps the linker from dropping them.
-add_library(bridgelb::core ALIAS bridgelb_core)
-set(BRIDGELB_WHOLE "$<LINK_LIBRARY:WHOLE_ARCHIVE,bridgelb_core>")
+# Validation cases, benchmarks, couplers and schema sections register themselves from static
+# initialisers; every module library is linked whole-archive (as the one library was before),
+# so the linker keeps them and a module may register something without an edit here.
+# Top module first, so that each library follows every library that uses it and the link line
+# needs none of them twice (a whole archive given twice defines its symbols twice).
+set(BRIDGELB_LIBRARIES)
+set(modules_top_down ${BRIDGELB_MODULES})
+list(REVERSE modules_top_down)
+foreach(m ${modules_top_down})
+  get_target_property(type bridgelb_${m} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    list(APPEND BRIDGELB_LIBRARIES bridgelb_${m})
+  endif()
+endforeach()
+function(bridgelb_link_whole target)
+  target_link_libraries(${target} PRIVATE ${BRIDGELB_LIBRARIES})
+  list(JOIN BRIDGELB_LIBRARIES "," libs)
+  set_property(TARGET ${target} PROPERTY LINK_LIBRARY_OVERRIDE "WHOLE_ARCHIVE,${libs}")
+endfunction()
 
-add_executable(bridgelb src/app/main.cpp)
-target_link_libraries(bridgelb PRIVATE ${BRIDGELB_WHOLE})
+add_executable(bridgelb ${BRIDGELB_EXE_SOURCES})
+target_include_directories(bridgelb PRIVATE ${CMAKE_BINARY_DIR}/generated)
+bridgelb_link_whole(bridgelb)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -4,7 +4,18 @@ find_package(GTest REQUIRED)
 # Unit tests: every tests/unit/*.cpp goes into one GoogleTest binary (ctest label "unit").
 file(GLOB BRIDGELB_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(bridgelb_unit_tests ${BRIDGELB_UNIT_TESTS})
-target_link_libraries(bridgelb_unit_tests PRIVATE ${BRIDGELB_WHOLE} GTest::gtest GTest::gtest_main)
+target_link_libraries(bridgelb_unit_tests PRIVATE GTest::gtest GTest::gtest_main)
+bridgelb_link_whole(bridgelb_unit_tests)
+
+# Layering: a module that includes a header of a module it does not depend on must not compile
+# (CMakeLists.txt, "Modules"). The probe is unresolved/ including the coupling layer above it;
+# building it must fail on exactly that include.
+add_library(bridgelb_layering_probe OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/layering/upward_include.cpp)
+target_link_libraries(bridgelb_layering_probe PRIVATE bridgelb_unresolved)
+add_test(NAME layering.upward_include_fails
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target bridgelb_layering_probe)
+set_tests_properties(layering.upward_include_fails PROPERTIES
+  PASS_REGULAR_EXPRESSION "bridgelb/coupling/coupler.hpp: No such file or directory" LABELS unit TIMEOUT 120)
 gtest_discover_tests(bridgelb_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Validation cases: `bridgelb validate NAME --json`, one ctest each (label "validation").

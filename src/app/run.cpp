@@ -63,7 +63,10 @@ int check_case_file(const std::string& file, const std::vector<std::string>& ove
 
 int run_case_file(const std::string& file, const std::vector<std::string>& overrides,
                   RunOptions opt) {
-    auto c = config::Case::load(file, overrides);
+    return run_case(config::Case::load(file, overrides), std::move(opt));
+}
+
+int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
     const std::string mode = c.str("simulation.mode");
     if (mode == "dem") {
         opt.out_dir = prepare_out_dir(c, opt.out_dir);
@@ -73,7 +76,7 @@ int run_case_file(const std::string& file, const std::vector<std::string>& overr
     auto conv = checked_converter(setup);
     opt.out_dir = prepare_out_dir(c, opt.out_dir);
     if (mode == "fluid") return run_fluid_case(c, setup, conv, opt);
-    if (coupling::has_coupler(mode)) return run_coupled_case(c, setup, conv, opt);
+    if (coupling::has_coupler(mode)) return run_coupled_case(c, setup, conv, opt, hooks);
     throw InputError(fmt::format("simulation.mode = \"{}\" cannot run in this build yet", mode));
 }
 

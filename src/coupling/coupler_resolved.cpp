@@ -138,6 +138,7 @@ class ResolvedCoupler final : public Coupler {
     lbm::Health check_health(double u_limit) const override {
         return fs_.fluid->check_health(u_limit);
     }
+    const lbm::Fluid<double>& fluid() const override { return *fs_.fluid; }
 
     Vec3 fluid_velocity(const Vec3& x) const override {
         const Vec3 l = (x - s_.origin) / conv_.dx();
@@ -336,6 +337,26 @@ class ResolvedCoupler final : public Coupler {
 // The resolution limit: below ~6 cells per diameter the regularised delta function smears
 // the boundary over a large part of the grain and the drag is off by tens of percent.
 void check_resolved(const CouplerInput& in) {
+    // The unresolved mode's options that have no meaning here.
+    if (in.c.flag("coupling.periodic_grains"))
+        in.c.fail("coupling.periodic_grains",
+                  "the resolved mode's immersed boundary does not wrap its forcing across a "
+                  "periodic face, so a grain "
+                  "cannot cross one: set coupling.periodic_grains = false (the periodic faces are "
+                  "then DEM walls) or "
+                  "use simulation.mode = \"unresolved\"");
+    if (in.c.str("coupling.hydrostatic") != "fluid")
+        in.c.fail("coupling.hydrostatic",
+                  "the resolved mode resolves the grains in the fluid, whose buoyancy is the "
+                  "fluid's own weight: "
+                  "coupling.hydrostatic = \"mixture\" applies to the unresolved mode only; remove "
+                  "the key");
+    if (in.c.vec3("coupling.pressure_gradient") != Vec3::Zero())
+        in.c.fail(
+            "coupling.pressure_gradient",
+            "the resolved mode resolves the pressure around each grain, so a mean gradient is a "
+            "body force on the "
+            "fluid: use fluid.body_force (N/m³, the negative of the gradient) and remove this key");
     const double need = in.c.real("coupling.min_cells_per_diameter");
     const double dx = in.conv.dx();
     if (in.d_min > 0 && in.d_min < need * dx * (1 - 1e-9))

@@ -31,17 +31,17 @@ class UnresolvedCoupler final : public Coupler {
         mud_ = mud_on_lattice(in.setup, conv_);
         local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(in.setup.mud->law);
         if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
-        // ∇P̄ = ρ_f g: the fluid gets −∇P̄ + ρ_f ε g (+ the case's driving body force)
-        const Vec3 g = in.dem.params().gravity;
-        auto body = fl.body_force();
-        for (int a = 0; a < 3; ++a) {
-            gradp_[a] = conv_.to_lattice_force_density(conv_.density() * g[a]);
-            grav_[a] = conv_.to_lattice_acceleration(g[a]);
-            body[a] -= gradp_[a];
-        }
+        // ∇P̄ = ρ g + the imposed coupling.pressure_gradient: the fluid gets −∇P̄ + ρ_f ε g (+ the
+        // case's driving body force), with ρ the fluid's density or, coupling.hydrostatic =
+        // "mixture", the mixture's (set_gradient)
+        gravity_ = in.dem.params().gravity;
+        mixture_ = in.c.str("coupling.hydrostatic") == "mixture";
+        imposed_ = in.c.vec3("coupling.pressure_gradient");
+        body0_ = fl.body_force();
+        for (int a = 0; a < 3; ++a) grav_[a] = conv_.to_lattice_acceleration(gravity_[a]);
         // Not initialised again: make_fluid left the mud at rest with no force, which is what the
         // first step sees once the coupling adds ρ_f ε g to the −∇P̄ above (they cancel at ε = 1).
-        fl.set_body_force(body);
+        set_gradient(conv_.density());
         mass0_ = fl.total_mass();
     }
 
@@ -50,6 +50,16 @@ class UnresolvedCoupler final : public Coupler {
     void grains_changed(const dem::System& dem) override {
         have_prev_ = false;  // indices moved: no history for the contact-force estimate
         load_grains(dem);
+        if (mixture_) {
+            // ρ_mix = ρ_f + Σ (m_i − ρ_f V_i) / V over the fluid volume: the box as a whole does
+            // not accelerate (a periodic suspension; validation terminal-unresolved)
+            const auto& P = dem.particles();
+            const double dx = conv_.dx(), rho_f = conv_.density();
+            double excess = 0;
+            for (std::size_t i = 0; i < P.size(); ++i)
+                excess += P.m[i] - rho_f * 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
+            set_gradient(rho_f + excess / (double(fs_.fluid->fluid_cells()) * dx * dx * dx));
+        }
     }
 
     void before_fluid(const dem::System& dem) override {
@@ -107,6 +117,7 @@ class UnresolvedCoupler final : public Coupler {
     lbm::Health check_health(double u_limit) const override {
         return fs_.fluid->check_health(u_limit);
     }
+    const lbm::Fluid<double>& fluid() const override { return *fs_.fluid; }
 
     Vec3 fluid_velocity(const Vec3& x) const override {
         const auto& fl = *fs_.fluid;
@@ -166,7 +177,8 @@ class UnresolvedCoupler final : public Coupler {
                            {"pressure_force", o.pressure_force},
                            {"viscous_force", o.viscous_force},
                            {"viscosity_clamped_cells_low", clamped_total_[0]},
-                           {"viscosity_clamped_cells_high", clamped_total_[1]}};
+                           {"viscosity_clamped_cells_high", clamped_total_[1]},
+                           {"hydrostatic", mixture_ ? "mixture" : "fluid"}};
         j["lubrication"] = {{"enabled", false}};
     }
 
@@ -227,6 +239,16 @@ class UnresolvedCoupler final : public Coupler {
         return out;
     }
 
+    // ∇P̄ = ρ g (lattice) and the fluid's body force −∇P̄ on top of the case's own.
+    void set_gradient(double rho) {
+        auto body = body0_;
+        for (int a = 0; a < 3; ++a) {
+            gradp_[a] = conv_.to_lattice_force_density(rho * gravity_[a] + imposed_[a]);
+            body[a] -= gradp_[a];
+        }
+        fs_.fluid->set_body_force(body);
+    }
+
     void load_grains(const dem::System& dem) {
         const auto& p = dem.particles();
         const std::size_t n = p.size();
@@ -257,7 +279,10 @@ class UnresolvedCoupler final : public Coupler {
     unresolved::Coupling cpl_;
     std::optional<rheology::LatticeMap> mud_;
     bool local_ = false;
-    Vec3 gradp_ = Vec3::Zero(), grav_ = Vec3::Zero();
+    Vec3 gradp_ = Vec3::Zero(), grav_ = Vec3::Zero(), gravity_ = Vec3::Zero(),
+         imposed_ = Vec3::Zero();
+    bool mixture_ = false;
+    std::array<double, 3> body0_{};
     double mass0_ = 1;
     std::vector<Vec3> xl_, vl_, other_, flat_, vprev_, fprev_;
     bool have_prev_ = false;

@@ -62,11 +62,39 @@ void add_coupling_keys(Schema& s) {
         -1.0, -1.0, 1.0));
     s.add(int_key("coupling.forcing_sweeps", "resolved mode: multi-direct forcing sweeps per step",
                   2, 1, 10));
-    s.add(string_key("coupling.loss_face",
-                     "domain face whose outflow is the loss rate (auto: y_max, the fracture outlet "
-                     "of the wellbore "
-                     "and slot shapes)",
-                     "auto", {"auto", "x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}));
+    s.add(string_key(
+        "coupling.loss_face",
+        "domain face whose outflow is the loss rate (auto: y_max, the fracture outlet of the "
+        "wellbore "
+        "and slot shapes; none: a vessel without one, closed or periodic, e.g. a settling box: no "
+        "outlet "
+        "needed, the loss rate stays 0, and nothing may be injected unless a face is open)",
+        "auto", {"auto", "x_min", "x_max", "y_min", "y_max", "z_min", "z_max", "none"}));
+    s.add(bool_key("coupling.periodic_grains",
+                   "unresolved mode: a grain that crosses a periodic face re-enters at the "
+                   "opposite one (no DEM wall on "
+                   "periodic faces; contacts do not act across the seam, the DEM has no periodic "
+                   "images, so for "
+                   "suspensions without contacts across it, e.g. a settling box); false: the "
+                   "periodic faces are DEM "
+                   "walls",
+                   false));
+    s.add(string_key("coupling.hydrostatic",
+                     "unresolved mode: the mean pressure gradient the fluid and the grains' "
+                     "pressure force carry, "
+                     "grad P = rho g with rho the fluid's density (fluid: open domains, the mud's "
+                     "hydrostatics) or the "
+                     "mixture's over the fluid volume, grains included (mixture: a periodic "
+                     "suspension, which then does "
+                     "not accelerate as a whole)",
+                     "fluid", {"fluid", "mixture"}));
+    s.add(vec3_key("coupling.pressure_gradient", "Pa/m",
+                   "unresolved mode: an imposed mean pressure gradient beyond the hydrostatic one, "
+                   "driving the flow "
+                   "through a periodic bed (Ergun): the fluid gets its negative as a body force "
+                   "and every grain its "
+                   "pressure-gradient force -V_p grad P",
+                   std::vector<double>{0, 0, 0}));
     s.add(string_key("coupling.inlet_velocity",
                      "velocity of injected grains: the local fluid velocity, or dem.inject.speed "
                      "along the inlet "

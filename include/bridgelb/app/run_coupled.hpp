@@ -1,16 +1,26 @@
 #pragma once
-// Driver of the coupled modes (simulation.mode = "resolved" | "unresolved"): mud and grains in
-// the case's geometry. Per fluid step (docs/design.md §2):
+// The coupled loop: every simulation.mode with a registered coupler (coupling/coupler.hpp;
+// "resolved", "unresolved"), mud and grains in the case's geometry. Per fluid step
+// (docs/design.md §2):
 //   coupler.before_fluid → fluid step (viscosity policy) → hydrodynamic loads →
-//   DEM substeps with the loads, buoyancy and virtual mass held fixed →
-//   grains through an open face removed (counted per face) → grains injected at the inlet,
-//   moving with the fluid → monitors (loss rate, Q/Q0, grains per region, bridge) → output.
-// Output: fluid VTI + particle VTP series (one .pvd), loss-rate CSV, JSON summary, a progress
-// line, and a one-line verdict ("bridge at t = … s, … mm from the mouth; loss rate down by …%").
+//   coupler.grain_loads (what the mode adds: buoyancy, virtual mass) held fixed over the DEM
+//   substeps, with the coupler's per-substep loads (lubrication) →
+//   grain exchange (grain_exchange.hpp: removal at open faces, injection at the inlets) →
+//   monitors (loss rate, Q/Q0, grains per region, bridge) → output (coupled_output.hpp) →
+//   the caller's after_step hook.
+// The set-up and its refusals are coupled_setup.hpp. Output: fluid VTI + particle VTP series
+// (one .pvd), loss-rate CSV, JSON summary, a progress line, and a one-line verdict ("bridge at
+// t = … s, … mm from the mouth; loss rate down by …%").
+//
+// The same loop runs `bridgelb run` and the coupled validations: they build a config::Case
+// (TOML text), place grains through the hooks and measure in after_step.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "bridgelb/app/run_options.hpp"
@@ -51,8 +61,33 @@ struct CoupledState {
     std::optional<study::LossMonitor> loss;  ///< the study's loss monitor (its rows are the CSV)
 };
 
+/// What the loop's hooks see after a step.
+struct CoupledStep {
+    long long step;                       ///< fluid steps done
+    double time;                          ///< s
+    const dem::System& dem;               ///< the grains after the step's exchange
+    const coupling::Coupler& coupler;     ///< its fluid (SI accessors)
+    std::span<const Vec3> force, torque;  ///< hydrodynamic loads of the step, per grain (N, N·m)
+    const CoupledState& state;
+};
+
+/// A caller's part in the loop (the validations'; `bridgelb run` passes none).
+struct CoupledHooks {
+    /// A fresh run, before step 1 and after the case's insertion: add or place grains.
+    std::function<void(dem::System&)> place_grains;
+    /// A fresh run, after place_grains, before step 1 (step 0): e.g. the initial momentum.
+    std::function<void(const CoupledStep&)> started;
+    /// After every step; false ends the run there (status "stopped by the caller").
+    std::function<bool(const CoupledStep&)> after_step;
+    /// Receives the run's JSON summary (as written to <name>_summary.json).
+    nlohmann::json* summary = nullptr;
+};
+
+/// Runs the coupled loop; 0 when it completed (or was stopped by the caller), the exit code
+/// of a SIGINT/SIGTERM stop otherwise; RunError when it diverges.
 int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
-                     const units::Converter& conv, const RunOptions& opt);
+                     const units::Converter& conv, const RunOptions& opt,
+                     const CoupledHooks& hooks = {});
 /// `bridgelb check` of a coupled case: every refusal of the run, without stepping.
 int check_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
                        const units::Converter& conv);

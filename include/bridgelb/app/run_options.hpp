@@ -8,5 +8,6 @@ struct RunOptions {
     int threads = 0;       ///< OpenMP threads (already applied)
     bool progress = true;  ///< print the live progress line
     std::string restart;   ///< checkpoint to continue from (empty: fresh start)
+    bool verbose = true;   ///< the start line (stderr) and the closing verdict (stdout)
 };
 }  // namespace bridgelb::app

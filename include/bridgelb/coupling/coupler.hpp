@@ -101,7 +101,10 @@ class Coupler {
         (void)dem, (void)fext;
     }
 
-    // ---- what the driver reads (SI) --------------------------------------------------------
+    // ---- what the loop reads (SI) ----------------------------------------------------------
+    /// The coupler's fluid, read-only and in lattice units (the validations measure on it:
+    /// superficial velocity and void fraction of the unresolved mode, say).
+    virtual const lbm::Fluid<double>& fluid() const = 0;
     /// Outward volume flux through domain face f (0 x_min … 5 x_max, as kFaceNames), m³/s.
     virtual double outflow(int face) const = 0;
     /// First non-finite or too-fast cell (lattice |u| > u_limit).

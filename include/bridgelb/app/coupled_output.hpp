@@ -1,0 +1,76 @@
+#pragma once
+// What the coupled run (run_coupled.hpp) writes: the loss-rate CSV (<name>_loss.csv: one row
+// per sample of the study's loss monitor, then the flow through every other open face), the
+// per-grain hydrodynamic forces (<name>_grains.csv), fluid VTI and grain VTP frames in one PVD
+// series (<name>.pvd), the JSON summary (<name>_summary.json), the progress line's monitors
+// and the closing verdict on stdout. On a restart the CSVs keep the rows up to the checkpoint.
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bridgelb/app/checkpointing.hpp"
+#include "bridgelb/app/coupled_setup.hpp"
+#include "bridgelb/app/progress.hpp"
+#include "bridgelb/app/run_coupled.hpp"
+#include "bridgelb/app/run_options.hpp"
+#include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/study/bridges.hpp"
+#include "bridgelb/study/snapshot.hpp"
+
+namespace bridgelb::app {
+
+class CoupledOutput {
+  public:
+    /// fh, th: the loop's hydrodynamic loads of the last step per grain (shown in the frames).
+    /// The references outlive the output.
+    CoupledOutput(const config::Case& c, const coupling::LatticeSetup& s,
+                  const units::Converter& conv, const CoupledSetup& p, const RunOptions& opt,
+                  const Checkpointing& ck, CoupledState& st, const dem::System& dem,
+                  const coupling::Coupler& coupler, std::vector<Vec3>& fh, std::vector<Vec3>& th);
+
+    /// A loss-monitor sample of the present state (snapshot, Δp, regions, bridge) and its CSV row.
+    void monitor();
+    /// The fluid frame and/or the grains frame of the present step (when output.vtk).
+    void write_frame(bool fluid, bool grains);
+    /// Writes <name>_summary.json and returns it.
+    nlohmann::json summary(const std::string& status, const Progress& progress);
+    /// The monitors of the progress line (after monitor()).
+    std::string progress_monitors() const;
+    /// The closing lines on stdout.
+    void verdict(const Progress& progress) const;
+
+    ResumablePvd& pvd() { return pvd_; }
+    long long lost() const { return p_.loss_face >= 0 ? st_.left[p_.loss_face] : 0; }
+    double q_ratio() const { return last_ratio_; }
+
+  private:
+    void region_counts(long long& wellbore, long long& fracture) const;
+    long long other_out() const;
+
+    const config::Case& c_;
+    const coupling::LatticeSetup& s_;
+    const units::Converter& conv_;
+    const CoupledSetup& p_;
+    const RunOptions& opt_;
+    CoupledState& st_;
+    const dem::System& dem_;
+    const coupling::Coupler& coupler_;
+    std::vector<Vec3>&fh_, &th_;
+    std::string name_, mode_;
+    bool vtk_;
+    std::map<std::string, std::string> meta_;
+    ResumablePvd pvd_;
+    std::ofstream csv_, grains_csv_;
+    study::BridgeOptions bo_;
+    double pair_gap_ = 0;
+    std::vector<int> other_open_;  // open faces other than the loss face
+    study::Snapshot snap_;
+    double last_ratio_ = 1.0;
+    std::vector<double> pressure_buf_;  // per monitor sample: the fracture's pressure drop
+    std::vector<std::uint8_t> flags_buf_;
+};
+
+}  // namespace bridgelb::app

@@ -1,0 +1,249 @@
+#include "bridgelb/app/coupled_output.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <iostream>
+
+#include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/dem/output.hpp"
+#include "bridgelb/io/pvd.hpp"
+#include "bridgelb/io/vtk_image.hpp"
+#include "bridgelb/study/fields.hpp"
+#include "bridgelb/study/monitors.hpp"
+#include "bridgelb/version.hpp"
+
+namespace bridgelb::app {
+
+using coupling::kFaceNames;
+
+CoupledOutput::CoupledOutput(const config::Case& c, const coupling::LatticeSetup& s,
+                             const units::Converter& conv, const CoupledSetup& p,
+                             const RunOptions& opt, const Checkpointing& ck, CoupledState& st,
+                             const dem::System& dem, const coupling::Coupler& coupler,
+                             std::vector<Vec3>& fh, std::vector<Vec3>& th)
+    : c_(c),
+      s_(s),
+      conv_(conv),
+      p_(p),
+      opt_(opt),
+      st_(st),
+      dem_(dem),
+      coupler_(coupler),
+      fh_(fh),
+      th_(th),
+      name_(c.str("simulation.name")),
+      mode_(c.str("simulation.mode")),
+      vtk_(c.flag("output.vtk")),
+      pvd_(opt.out_dir + "/" + name_ + ".pvd", restored_pvd_entries(ck)) {
+    meta_["case"] = c.text();
+    meta_["case_file"] = c.file();
+    meta_["overrides"] = fmt::format("{}", fmt::join(c.overrides(), " "));
+    meta_["bridgelb_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+    meta_["units"] = "SI: m, s, kg/m^3, Pa (gauge), m/s, N";
+
+    const std::string csv_path = opt.out_dir + "/" + name_ + "_loss.csv";
+    if (ck.restarting()) keep_csv_rows_upto(csv_path, double(ck.restart_driver().step));
+    csv_.open(csv_path, ck.restarting() ? std::ios::app : std::ios::trunc);
+    if (!csv_) throw RunError("cannot write " + csv_path);
+    // The loss rate, Q/Q0, regions and bridges: the study's loss monitor (study/monitors.hpp,
+    // Q0 by its pre-arrival rule) on a snapshot of the grains (study/snapshot.hpp).
+    study::LossOptions lo;
+    lo.fracture_volume = p.frame.volume();
+    lo.plug_threshold = c.real("coupling.plug_threshold");
+    lo.q0 = c.real("coupling.q0");
+    st.loss.emplace(lo);
+    bo_.touch_tolerance = c.real("coupling.bridge_tolerance");
+    pair_gap_ = c.real("coupling.bridge_tolerance");
+    // After the monitor's columns, the flow out through every other open face (m³/s, > 0 leaving;
+    // an inflow is negative): where the mud that reaches the fracture comes from.
+    for (int f = 0; f < 6; ++f)
+        if (f != p.loss_face && open_face(p.face_type[f])) other_open_.push_back(f);
+    if (!ck.restarting()) {
+        std::string h = study::LossMonitor::csv_header();
+        h.pop_back();  // its newline
+        for (int f : other_open_) h += fmt::format(",q_{}_m3_s", kFaceNames[f]);
+        csv_ << "step," << h << "\n";
+    }
+    if (ck.restarting())
+        keep_csv_rows_upto(opt.out_dir + "/" + name_ + "_grains.csv", ck.restart_driver().time_s,
+                           1e-8, 1);
+    grains_csv_.open(opt.out_dir + "/" + name_ + "_grains.csv",
+                     ck.restarting() ? std::ios::app : std::ios::trunc);
+    if (!ck.restarting()) grains_csv_ << "id,t_s,fx_N,fy_N,fz_N,x_m,y_m,z_m,d_m\n";
+}
+
+void CoupledOutput::region_counts(long long& wellbore, long long& fracture) const {
+    wellbore = (long long)snap_.regions.wellbore,
+    fracture = (long long)(snap_.regions.fracture + snap_.regions.lost);
+}
+
+long long CoupledOutput::other_out() const {
+    long long n = 0;
+    for (int f = 0; f < 6; ++f) n += f == p_.loss_face ? 0 : st_.left[f];
+    return n;
+}
+
+void CoupledOutput::monitor() {
+    snap_ = study::take_snapshot(p_.frame, dem_.particles(), dem_.contacts(), bo_, pair_gap_);
+    study::LossSample ls;
+    ls.t = st_.time, ls.q_out = st_.q_loss, ls.passed_volume = st_.cumulative_loss;
+    coupler_.fill_pressure(pressure_buf_, flags_buf_);
+    ls.dp = study::fracture_pressure_drop(
+        p_.frame,
+        study::CellField{s_.origin, conv_.dx(), s_.nx, s_.ny, s_.nz, pressure_buf_, flags_buf_});
+    study::fill_grain_fields(ls, snap_, std::size_t(lost()));
+    const study::LossRow& row = st_.loss->add(ls);
+    if (std::isfinite(row.q_ratio)) last_ratio_ = row.q_ratio;
+    st_.q0 = st_.loss->q0(), st_.q0_fixed = st_.loss->q0_frozen();
+    if (!st_.bridge.formed && std::isfinite(st_.loss->first_bridge_time())) {
+        st_.bridge.formed = true;
+        st_.bridge.time = st_.loss->first_bridge_time();
+        st_.bridge.distance = st_.loss->first_bridge_distance();
+        st_.bridge.grains =
+            snap_.bridges.bridges.empty() ? 0 : snap_.bridges.bridges.front().grains;
+        st_.bridge.q_over_q0 = last_ratio_;
+    }
+    std::string line = study::LossMonitor::csv_row(row);
+    line.pop_back();
+    for (int f : other_open_) line += fmt::format(",{:.9g}", coupler_.outflow(f));
+    csv_ << st_.step << "," << line << "\n";
+    csv_.flush();
+}
+
+void CoupledOutput::write_frame(bool fluid, bool particles) {
+    if (!vtk_) return;
+    meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
+    if (fluid) {
+        io::ImageData img;
+        img.nx = s_.nx, img.ny = s_.ny, img.nz = s_.nz;
+        for (int i = 0; i < 3; ++i) img.origin[i] = s_.origin[i];
+        img.spacing = conv_.dx();
+        coupler_.fill_frame(dem_, img);
+        img.metadata = meta_;
+        img.metadata["dx [m]"] = fmt::format("{:.9g}", conv_.dx());
+        img.metadata["dt [s]"] = fmt::format("{:.9g}", conv_.dt());
+        const std::string file = fmt::format("{}_fluid_{:08d}.vti", name_, st_.step);
+        io::write_vti(opt_.out_dir + "/" + file, img);
+        pvd_.add(st_.time, file, 0);
+    }
+    if (particles) {
+        dem::ExtraPointData extra;
+        const std::size_t n = dem_.particles().size();
+        fh_.resize(n, Vec3::Zero()), th_.resize(n, Vec3::Zero());
+        extra.vectors = {{"hydrodynamic_force [N]", fh_}, {"hydrodynamic_torque [N m]", th_}};
+        std::vector<double> cl(n, -1);
+        for (std::size_t i = 0; i < n && i < snap_.bridges.cluster_of.size(); ++i)
+            cl[i] = snap_.bridges.cluster_of[i];
+        extra.scalars = {{"cluster", cl}};
+        // Per-grain hydrodynamic forces by stable id, for tools/compare_modes.py.
+        for (std::size_t i = 0; i < n; ++i)
+            grains_csv_ << fmt::format(
+                "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                dem_.particles().id[i], st_.time, fh_[i].x(), fh_[i].y(), fh_[i].z(),
+                dem_.particles().x[i].x(), dem_.particles().x[i].y(), dem_.particles().x[i].z(),
+                2 * dem_.particles().r[i]);
+        grains_csv_.flush();
+        const std::string file = fmt::format("{}_grains_{:08d}.vtp", name_, st_.step);
+        dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
+        pvd_.add(st_.time, file, 1);
+    }
+}
+
+nlohmann::json CoupledOutput::summary(const std::string& status, const Progress& progress) {
+    const auto& c = c_;
+    const auto& s = s_;
+    const auto& conv = conv_;
+    const auto& p = p_;
+    const auto& st = st_;
+    const auto& dem = dem_;
+    long long wb, fr;
+    region_counts(wb, fr);
+    nlohmann::json j;
+    j["case"] = c.file();
+    j["mode"] = mode_;
+    j["status"] = status;
+    j["steps"] = st.step;
+    j["time_s"] = st.time;
+    j["dx_m"] = conv.dx(), j["dt_s"] = conv.dt(), j["tau"] = conv.tau();
+    j["mach"] = conv.mach(), j["reynolds"] = conv.reynolds();
+    j["dem_substeps"] = p.substeps;
+    j["cells"] = (long long)s.nx * s.ny * s.nz, j["fluid_cells"] = coupler_.fluid_cells();
+    j["wall_time_s"] = progress.elapsed_s(), j["mlups"] = progress.mlups();
+    j["threads"] = omp_get_max_threads();
+    j["mass_drift_rel"] = coupler_.mass_drift();
+    j["loss_face"] = p.loss_face_name();
+    j["loss_rate_m3_s"] = st.q_loss, j["loss_rate_reference_m3_s"] = st.q0,
+    j["loss_rate_ratio"] = q_ratio();
+    j["cumulative_loss_m3"] = st.cumulative_loss;
+    j["grains"] = {{"injected", st.injected},
+                   {"in_wellbore", wb},
+                   {"in_fracture", fr},
+                   {"lost", lost()},
+                   {"out_other_faces", other_out()},
+                   {"present", dem.particles().size()}};
+    for (int f = 0; f < 6; ++f)
+        if (open_face(p.face_type[f])) j["outflow_m3_s"][kFaceNames[f]] = coupler_.outflow(f);
+    j["bridge"] = {{"formed", st.bridge.formed}};
+    if (st.bridge.formed)
+        j["bridge"].update({{"time_s", st.bridge.time},
+                            {"distance_from_mouth_m", st.bridge.distance},
+                            {"grains", st.bridge.grains},
+                            {"loss_rate_ratio_at_bridge", st.bridge.q_over_q0}});
+    const Vec3 pf = coupler_.fluid_momentum();
+    Vec3 pg = Vec3::Zero();
+    for (std::size_t i = 0; i < dem.particles().size(); ++i)
+        pg += dem.particles().m[i] * dem.particles().v[i];
+    j["momentum_kg_m_s"] = {{"fluid", {pf.x(), pf.y(), pf.z()}},
+                            {"grains", {pg.x(), pg.y(), pg.z()}}};
+    Vec3 vm = Vec3::Zero();
+    for (const Vec3& v : dem.particles().v) vm += v;
+    if (!dem.particles().v.empty()) vm /= double(dem.particles().v.size());
+    j["grains"]["mean_velocity_m_s"] = {vm.x(), vm.y(), vm.z()};
+    j["viscosity_clamp_cell_steps"] = {{"low", st.clamped_low}, {"high", st.clamped_high}};
+    j["study"] = st.loss->summary();
+    j["study"]["bridge_tolerance_m"] = c.real("coupling.bridge_tolerance");
+    j["study"]["fracture_volume_m3"] = p.frame.volume();
+    coupler_.summarise(j);
+    io::write_file_atomically(opt_.out_dir + "/" + name_ + "_summary.json", j.dump(2) + "\n");
+    return j;
+}
+
+std::string CoupledOutput::progress_monitors() const {
+    long long wb, fr;
+    region_counts(wb, fr);
+    const study::LossRow& row = st_.loss->rows().back();
+    return fmt::format(
+        " Q = {:.3g} cm³/s, Q/Q0 = {:.3f}, V/V_f = {:.2f} ({:.3g} cm³ lost), Δp = {:.3g} Pa, "
+        "grains {} wellbore / {} fracture / {} lost{}",
+        row.s.q_out * 1e6, q_ratio(), row.passed_ratio, row.passed_volume * 1e6, row.s.dp, wb, fr,
+        lost(), st_.bridge.formed ? ", bridged" : "");
+}
+
+void CoupledOutput::verdict(const Progress& progress) const {
+    const auto& st = st_;
+    long long wb_end, fr_end;
+    region_counts(wb_end, fr_end);
+    std::cout << fmt::format(
+        "{} ({}): {} steps, t = {:.4g} s, {:.2f} MLUPS; grains: {} injected, {} in the wellbore, "
+        "{} in the fracture, {} lost through {}\n",
+        name_, mode_, st.step, st.time, progress.mlups(), st.injected, wb_end, fr_end, lost(),
+        p_.loss_face_name());
+    const double down = 100.0 * (1.0 - q_ratio());
+    if (st.bridge.formed)
+        // Depth s < 0 is the pipe side of the mouth plane, s > 0 inside the fracture
+        // (study::SlotFrame).
+        std::cout << fmt::format(
+            "bridge at t = {:.4g} s, {} mm from the mouth, {} ({} grains); loss rate down by "
+            "{:.0f}% "
+            "(Q/Q0 = {:.3f})\n",
+            st.bridge.time, mm(std::abs(st.bridge.distance)),
+            st.bridge.distance < 0 ? "on the pipe side" : "inside the fracture", st.bridge.grains,
+            down, q_ratio());
+    else
+        std::cout << fmt::format("no bridge; loss rate Q/Q0 = {:.3f} at t = {:.4g} s\n", q_ratio(),
+                                 st.time);
+}
+
+}  // namespace bridgelb::app

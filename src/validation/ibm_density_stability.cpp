@@ -13,20 +13,25 @@
 // the unbounded Clift terminal speed is 0.05 (Re 20); start 2 d from the bottom (rising) or
 // the top (falling); 600 steps (≈ 4 d of travel, past the transient in which the explicit
 // coupling diverges: 13–200 steps when C_V is too small).
+// The run is the production coupled loop (app/run_coupled.hpp) on a resolved case: a closed
+// box (walls all round, coupling.loss_face = "none"), the sphere placed before step 1, the DEM
+// moving it under its weight, buoyancy, the IB loads and the virtual mass of the resolved
+// coupler (coupling/coupler_resolved.cpp). The case is in SI with dx = 1 mm and dt = 1 ms, so
+// lattice and SI numbers coincide for speeds (u_lat = u dt/dx) and g_SI = g_lat dx/dt².
 // Diagnostics (not in the ctest): BRIDGELB_STABILITY_CV (C_V for every ratio), _RHO (one ratio),
 // _D (diameter), _NU, _STEPS.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <numbers>
 #include <vector>
 
-#include "bridgelb/ibm/coupling.hpp"
+#include "bridgelb/core/error.hpp"
 #include "bridgelb/ibm/motion.hpp"
-#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
 #include "clift_drag.hpp"
-#include "ibm_free_sphere.hpp"
+#include "coupled_case.hpp"
 
 namespace {
 using namespace bridgelb;
@@ -51,33 +56,83 @@ StabRun run_one(double density, double d, double nu, long long n_steps, double u
     StabRun r;
     r.density = density;
     const int nx = int(std::lround(4 * d)), nz = int(std::lround(8 * d));
-    auto fl = validation::closed_box_fluid(nx, nx, nz, nu);
-    ibm::Sphere s;
-    s.radius = 0.5 * d, s.density = density;
-    if (std::getenv("BRIDGELB_STABILITY_CV")) s.virtual_mass = env_or("BRIDGELB_STABILITY_CV", 1);
-    r.cv = s.cv();
+    const double dx = 1e-3, dt = 1e-3, rho_f = 1000;  // SI: lattice speeds are m/s
+    const double cv_env =
+        std::getenv("BRIDGELB_STABILITY_CV") ? env_or("BRIDGELB_STABILITY_CV", 1) : -1;
+    r.cv = cv_env >= 0 ? cv_env : ibm::auto_virtual_mass(density);
     const int up = density < 1 ? +1 : -1;
     const double re = u_target * d / nu, drho = std::max(std::abs(density - 1), 1e-3);
     const double g = 3.0 * cd_clift(re) * u_target * u_target / (4.0 * drho * d);
-    const double xc = 0.5 * nx - 0.5;
-    s.x = {xc, xc, (up > 0 ? 2 * d : nz - 2 * d) - 0.5};
-    const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
-    const ibm::V3 Fg{0, 0, -(density - 1.0) * V * g};
-    validation::FreeSphere sphere(fl, s, Fg);
+    const double xc = 0.5 * nx;  // lattice coordinates of the box's axis (cell edges at integers)
+    const double z0 = up > 0 ? 2 * d : nz - 2 * d;
+    const std::string toml = fmt::format(
+        R"(
+[simulation]
+name = "density-ratio-stability"
+mode = "resolved"
+steps = {steps}
+progress_interval = 100
+[geometry]
+shape = "box"
+domain_min = [0, 0, 0]
+domain_max = [{lx}, {lx}, {lz}]
+gravity = [0, 0, {gz}]
+[lattice]
+dx = {dx}
+tau = {tau}
+collision = "trt"
+trt_magic = 0.1875
+[fluid]
+density = {rho_f}
+viscosity = {mu}
+velocity_scale = {u}
+[output]
+vtk = false
+[coupling]
+loss_face = "none"
+substeps = 1
+virtual_mass = {cv}
+[dem]
+dt = {dt}
+dt_override = true
+[[dem.species]]
+name = "sphere"
+density = {rho_p}
+youngs_modulus = 1e5
+diameters = [{dp}]
+fractions = [1.0]
+)",
+        fmt::arg("steps", n_steps), fmt::arg("lx", nx * dx), fmt::arg("lz", nz * dx),
+        fmt::arg("gz", -g * dx / (dt * dt)), fmt::arg("dx", dx), fmt::arg("tau", 3 * nu + 0.5),
+        fmt::arg("rho_f", rho_f), fmt::arg("mu", rho_f * nu * dx * dx / dt),
+        fmt::arg("u", u_target * dx / dt), fmt::arg("cv", cv_env), fmt::arg("dt", dt),
+        fmt::arg("rho_p", density * rho_f), fmt::arg("dp", d * dx));
     std::vector<double> u;
-    for (long long n = 0; n < n_steps; ++n) {
-        sphere.step();
-        r.steps = n + 1;
-        const double un = up * s.v[2];
+    app::CoupledHooks hooks;
+    hooks.place_grains = [&](dem::System& dem) {
+        dem.add_particle(Vec3(xc, xc, z0) * dx, 0.5 * d * dx, 0);
+    };
+    hooks.after_step = [&](const app::CoupledStep& s) {
+        const auto& P = s.dem.particles();
+        r.steps = s.step;
+        const double un = up * P.v[0].z() * dt / dx;
         if (!std::isfinite(un) || std::abs(un) > 1.5 * u_target) {
-            r.finite = false, r.diverged_at = n + 1;
-            break;
+            r.finite = false, r.diverged_at = s.step;
+            return false;
         }
         u.push_back(un);
         r.u_max = std::max(r.u_max, un);
-        r.drift = std::max(r.drift, std::hypot(s.x[0] - xc, s.x[1] - xc));
-        const double gap = up > 0 ? nz - (s.x[2] + 0.5) - 0.5 * d : (s.x[2] + 0.5) - 0.5 * d;
-        if (gap < 0.5 * d) break;  // the end wall, not the coupling, would decide from here
+        const Vec3 x = P.x[0] / dx;
+        r.drift = std::max(r.drift, std::hypot(x.x() - xc, x.y() - xc));
+        const double gap = up > 0 ? nz - x.z() - 0.5 * d : x.z() - 0.5 * d;
+        return gap >= 0.5 * d;  // the end wall, not the coupling, would decide from here
+    };
+    try {
+        validation::run_coupled_case_text(fmt::format("density-ratio-stability-{:g}", density),
+                                          toml, hooks);
+    } catch (const RunError&) {  // the loop's own divergence checks (fluid speed, grain speed)
+        r.finite = false;
+        if (r.diverged_at < 0) r.diverged_at = r.steps + 1;
     }
     if (r.finite && u.size() > 8) {
         // rms of the second difference (the step-to-step sawtooth of an oscillating explicit

@@ -17,26 +17,28 @@
 // without any correlation; it is run in the narrowest box when BRIDGELB_LIGHT_SPHERE_TWIN=1.
 // Lattice: d = 8 dx, height 16 d, start 3 d from the bottom (centre), TRT, ν = 0.02 (τ = 0.56),
 // g chosen so that the unbounded Clift terminal velocity is 0.05 at Re 20.
+// The runs are the production coupled loop (app/run_coupled.hpp) on resolved cases: closed
+// boxes (walls all round, coupling.loss_face = "none"), the sphere placed before step 1, the
+// DEM moving it with the resolved coupler's loads (IB, buoyancy, virtual mass). In SI with
+// dx = 1 mm and dt = 1 ms, so lattice speeds are m/s and g_SI = g_lat dx/dt².
 // Diagnostics: BRIDGELB_LIGHT_SPHERE_CV (C_V), BRIDGELB_LIGHT_SPHERE_STEPS (step cap),
 // BRIDGELB_LIGHT_SPHERE_WIDTHS (comma-separated W/d, default 8,12,16).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <numbers>
 #include <string>
 #include <vector>
 
 #include "bridgelb/core/error.hpp"
-#include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/ibm/motion.hpp"
-#include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/validation/registry.hpp"
 #include "clift_drag.hpp"
-#include "ibm_free_sphere.hpp"
+#include "coupled_case.hpp"
 
 namespace {
 using namespace bridgelb;
-using ibm::operator+;
 
 using validation::cd_clift;  // clift_drag.hpp
 
@@ -58,40 +60,85 @@ struct RiseRun {
 /// −1 falls from near the top. Speed along the motion, lattice units.
 RiseRun run_rise(double density, double d, int nx, int nz, double nu, double g, int up) {
     RiseRun r;
-    auto fl = validation::closed_box_fluid(nx, nx, nz, nu);
-    ibm::Sphere s;
-    s.radius = 0.5 * d, s.density = density;
+    const double dx = 1e-3, dt = 1e-3, rho_f = 1000;  // SI: lattice speeds are m/s
     // The default C_V of ibm/motion.hpp (2.75 here, 1.75 for the twin); the former fixed C_V = 1
     // diverged here within 200 steps. The term vanishes when dU/dt = 0, so it changes the
     // transient, not the terminal balance.
-    if (const char* cv = std::getenv("BRIDGELB_LIGHT_SPHERE_CV")) s.virtual_mass = std::atof(cv);
-    const double z0 = up > 0 ? 3 * d : nz - 3 * d;
-    s.x = {0.5 * nx - 0.5, 0.5 * nx - 0.5, z0 - 0.5};
-    const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
-    const ibm::V3 Fg{0, 0, -(density - 1.0) * V * g};
-    validation::FreeSphere sphere(fl, s, Fg);
+    const double cv = std::getenv("BRIDGELB_LIGHT_SPHERE_CV")
+                          ? std::atof(std::getenv("BRIDGELB_LIGHT_SPHERE_CV"))
+                          : -1;
+    const double z0 = up > 0 ? 3 * d : nz - 3 * d,
+                 xc = 0.5 * nx;  // lattice coordinates, cell edges at integers
     long long n_max = std::llround(40.0 * nz / 0.05);
     if (const char* ns = std::getenv("BRIDGELB_LIGHT_SPHERE_STEPS")) n_max = std::atoll(ns);
-    for (long long n = 0; n < n_max; ++n) {
-        sphere.step();
-        r.steps = n + 1;
-        const double u = up * s.v[2];
+    const std::string toml = fmt::format(
+        R"(
+[simulation]
+name = "light-sphere"
+mode = "resolved"
+steps = {steps}
+progress_interval = 100
+[geometry]
+shape = "box"
+domain_min = [0, 0, 0]
+domain_max = [{lx}, {lx}, {lz}]
+gravity = [0, 0, {gz}]
+[lattice]
+dx = {dx}
+tau = {tau}
+collision = "trt"
+trt_magic = 0.1875
+[fluid]
+density = {rho_f}
+viscosity = {mu}
+velocity_scale = 0.05
+max_lattice_velocity = 0.3
+[output]
+vtk = false
+[coupling]
+loss_face = "none"
+substeps = 1
+virtual_mass = {cv}
+[dem]
+dt = {dt}
+dt_override = true
+[[dem.species]]
+name = "sphere"
+density = {rho_p}
+youngs_modulus = 1e5
+diameters = [{dp}]
+fractions = [1.0]
+)",
+        fmt::arg("steps", n_max), fmt::arg("lx", nx * dx), fmt::arg("lz", nz * dx),
+        fmt::arg("gz", -g * dx / (dt * dt)), fmt::arg("dx", dx), fmt::arg("tau", 3 * nu + 0.5),
+        fmt::arg("rho_f", rho_f), fmt::arg("mu", rho_f * nu * dx * dx / dt), fmt::arg("cv", cv),
+        fmt::arg("dt", dt), fmt::arg("rho_p", density * rho_f), fmt::arg("dp", d * dx));
+    app::CoupledHooks hooks;
+    hooks.place_grains = [&](dem::System& dem) {
+        dem.add_particle(Vec3(xc, xc, z0) * dx, 0.5 * d * dx, 0);
+    };
+    hooks.after_step = [&](const app::CoupledStep& st) {
+        const auto& P = st.dem.particles();
+        r.steps = st.step;
+        const double u = up * P.v[0].z() * dt / dx;
         if (!std::isfinite(u) || std::abs(u) > 0.3) {  // beyond any lattice speed: diverged
             r.finite = false;
-            break;
+            return false;
         }
-        if (u > r.u_max) r.u_max = u, r.t_at_max = double(n + 1);
-        r.lateral_max = std::max(r.lateral_max,
-                                 std::hypot(s.x[0] - (0.5 * nx - 0.5), s.x[1] - (0.5 * nx - 0.5)));
-        if (n % 10 == 0)
-            r.t.push_back(double(n + 1)), r.z.push_back(s.x[2] + 0.5), r.u.push_back(u);
-        const double gap = up > 0 ? nz - (s.x[2] + 0.5) - 0.5 * d : (s.x[2] + 0.5) - 0.5 * d;
-        if (gap < d) break;  // within d of the lid (or bottom): the wall decelerates it
-        if (n % 100 == 0)
-            if (auto h = fl.check_health(); !h.ok) {
-                r.finite = false;
-                break;
-            }
+        const Vec3 x = P.x[0] / dx;
+        if (u > r.u_max) r.u_max = u, r.t_at_max = double(st.step);
+        r.lateral_max = std::max(r.lateral_max, std::hypot(x.x() - xc, x.y() - xc));
+        if ((st.step - 1) % 10 == 0)
+            r.t.push_back(double(st.step)), r.z.push_back(x.z()), r.u.push_back(u);
+        const double gap = up > 0 ? nz - x.z() - 0.5 * d : x.z() - 0.5 * d;
+        return gap >= d;  // within d of the lid (or bottom): the wall decelerates it
+    };
+    try {
+        validation::run_coupled_case_text(fmt::format("light-sphere-{}-{:g}", nx, density), toml,
+                                          hooks);
+    } catch (
+        const RunError&) {  // the loop's health check (every 100 steps) or its grain-speed check
+        r.finite = false;
     }
     return r;
 }

@@ -54,11 +54,8 @@ int run_fluid_case(const config::Case& c, const coupling::LatticeSetup& s, const
     if (local) fl.reset_local_viscosity(conv.lattice_viscosity());
     long long clamped_low = 0, clamped_high = 0;
     auto advance = [&] {
-        if (!local) return (void)fl.step();
-        rheology::visit(mud->policy, [&](const auto& visc) {
-            auto st = fl.step(visc);
-            clamped_low += st.clamped_low, clamped_high += st.clamped_high;
-        });
+        const auto clamp = coupling::step_mud(fl, mud, local);
+        clamped_low += clamp[0], clamped_high += clamp[1];
     };
     const std::string name = c.str("simulation.name");
     const double end_time = c.real("simulation.end_time");

@@ -57,17 +57,7 @@ class ResolvedCoupler final : public Coupler {
     }
 
     std::array<long long, 2> fluid_step() override {
-        auto& fl = *fs_.fluid;
-        if (!local_) {
-            fl.step();
-            return {0, 0};
-        }
-        std::array<long long, 2> clamp{0, 0};
-        rheology::visit(mud_->policy, [&](const auto& visc) {
-            auto st = fl.step(visc);
-            clamp = {st.clamped_low, st.clamped_high};
-        });
-        return clamp;
+        return step_mud(*fs_.fluid, mud_, local_);
     }
 
     void after_fluid(const dem::System&, std::span<Vec3> force, std::span<Vec3> torque) override {

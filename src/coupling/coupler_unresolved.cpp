@@ -70,16 +70,7 @@ class UnresolvedCoupler final : public Coupler {
     }
 
     std::array<long long, 2> fluid_step() override {
-        auto& fl = *fs_.fluid;
-        if (!local_) {
-            fl.step();
-            return {0, 0};
-        }
-        std::array<long long, 2> clamp{0, 0};
-        rheology::visit(mud_->policy, [&](const auto& visc) {
-            auto st = fl.step(visc);
-            clamp = {st.clamped_low, st.clamped_high};
-        });
+        const auto clamp = step_mud(*fs_.fluid, mud_, local_);
         clamped_total_[0] += clamp[0], clamped_total_[1] += clamp[1];
         return clamp;
     }

@@ -5,6 +5,7 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/developed_profile.hpp"
 #include "bridgelb/geometry/voxelise.hpp"
+#include "bridgelb/rheology/lattice.hpp"
 
 namespace bridgelb::coupling {
 
@@ -116,6 +117,19 @@ void append_rheology_fields(const lbm::Fluid<double>& fl, const units::Converter
     for (auto& v : g.values) v = conv.to_si_shear_rate(v);
     out.push_back(std::move(mu));
     out.push_back(std::move(g));
+}
+
+std::array<long long, 2> step_mud(lbm::Fluid<double>& fl, const std::optional<rheology::LatticeMap>& mud, bool local) {
+    if (!local || !mud) {
+        fl.step();
+        return {0, 0};
+    }
+    std::array<long long, 2> clamp{0, 0};
+    rheology::visit(mud->policy, [&](const auto& visc) {
+        const auto st = fl.step(visc);
+        clamp = {st.clamped_low, st.clamped_high};
+    });
+    return clamp;
 }
 
 }  // namespace bridgelb::coupling

@@ -4,12 +4,14 @@
 // fluid.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bridgelb/coupling/setup.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/lbm/fluid.hpp"
+#include "bridgelb/rheology/mapping.hpp"
 
 namespace bridgelb::coupling {
 
@@ -19,6 +21,11 @@ struct FluidSetup {
 };
 
 FluidSetup make_fluid(const config::Case& c, const LatticeSetup& s, const units::Converter& conv);
+
+/// One step of the case's mud, as every mode steps it: the Newtonian kernel, or (local: a
+/// non-Newtonian mud) the law's lattice viscosity policy, one kernel per law. Returns the cells
+/// whose viscosity was clamped low and high this step.
+std::array<long long, 2> step_mud(lbm::Fluid<double>& fl, const std::optional<rheology::LatticeMap>& mud, bool local);
 
 /// Appends velocity [m/s], gauge pressure [Pa] and density [kg/m^3] of every cell.
 void append_flow_fields(const lbm::Fluid<double>& fl, const units::Converter& conv,

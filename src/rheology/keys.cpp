@@ -1,5 +1,8 @@
 // Case-file keys of the [rheology] section. Values are SI; the Fann dial readings are degrees.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include "bridgelb/config/schema.hpp"
 #include "bridgelb/rheology/fann.hpp"
@@ -16,29 +19,41 @@ Key positive(Key k) {
     return k;
 }
 
-void add_keys(Schema& s) {
-    s.add(string_key("rheology.law",
-                     "rheology law of the mud: newtonian, power-law (K, n), bingham (pv, yp), herschel-bulkley "
-                     "(tau0, K, n) or carreau (eta0, eta_inf, lambda, n)",
+// One key per law parameter (rheology/param.hpp); a key several laws take is added once,
+// its help prefixed by all their names, its unit, range and default the first law's.
+void add_law_keys(Schema& s) {
+    std::vector<Key> keys;
+    std::vector<std::vector<std::string>> takers;
+    std::string law_help;
+    for_each_type<Laws>([&]<class L>() {
+        std::vector<std::string> own;
+        for (const auto& p : L::params()) {
+            const std::string path = std::string("rheology.") + p.key;
+            if (!p.def) own.push_back(p.key);
+            auto it = std::find_if(keys.begin(), keys.end(),
+                                   [&](const Key& k) { return k.path == path; });
+            if (it != keys.end()) {
+                takers[std::size_t(it - keys.begin())].push_back(L::name);
+                continue;
+            }
+            Key k = real_key(path, p.unit, p.help, p.def, 0.0);
+            k.min_exclusive = p.bound == Bound::positive;
+            keys.push_back(k);
+            takers.push_back({L::name});
+        }
+        if (!law_help.empty()) law_help += index_of<L, Laws> + 1 == Laws::size ? " or " : ", ";
+        law_help += fmt::format("{} ({})", L::name, fmt::join(own, ", "));
+    });
+    s.add(string_key("rheology.law", "rheology law of the mud: " + law_help,
                      std::string("newtonian"), {law_names.begin(), law_names.end()}));
-    s.add(positive(real_key("rheology.mu", "Pa·s",
-                            "newtonian: dynamic viscosity (when absent, fitted from rheology.fann)", std::nullopt)));
-    s.add(positive(real_key("rheology.K", "Pa·s^n", "power-law / herschel-bulkley: consistency index K",
-                            std::nullopt)));
-    s.add(positive(real_key("rheology.n", "1",
-                            "power-law / herschel-bulkley / carreau: flow index n (< 1 shear-thinning)",
-                            std::nullopt)));
-    s.add(positive(real_key("rheology.pv", "Pa·s", "bingham: plastic viscosity PV (1 cP = 1e-3 Pa·s)",
-                            std::nullopt)));
-    s.add(real_key("rheology.yp", "Pa", "bingham: yield point YP (1 lb/100ft² = 0.4788 Pa)", std::nullopt, 0.0));
-    s.add(real_key("rheology.tau0", "Pa", "herschel-bulkley: yield stress tau0", std::nullopt, 0.0));
-    s.add(positive(real_key("rheology.papanastasiou_m", "s",
-                            "bingham / herschel-bulkley: Papanastasiou regularisation parameter m; the stress "
-                            "is tau0 (1 - exp(-m gamma_dot)) + ..., larger m is closer to a true yield stress",
-                            100.0)));
-    s.add(positive(real_key("rheology.eta0", "Pa·s", "carreau: zero-shear viscosity", std::nullopt)));
-    s.add(real_key("rheology.eta_inf", "Pa·s", "carreau: infinite-shear viscosity", std::nullopt, 0.0));
-    s.add(real_key("rheology.lambda", "s", "carreau: time constant lambda", std::nullopt, 0.0));
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        keys[i].help = fmt::format("{}: {}", fmt::join(takers[i], " / "), keys[i].help);
+        s.add(keys[i]);
+    }
+}
+
+void add_keys(Schema& s) {
+    add_law_keys(s);
     for (int rpm : kFannSpeeds)
         s.add(real_key(fmt::format("rheology.fann.rpm{}", rpm), "°",
                        fmt::format("Fann (R1-B1-F1) dial reading at {} rpm (gamma_dot = {:.4g} 1/s); give at "

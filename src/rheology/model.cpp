@@ -10,15 +10,23 @@
 namespace bridgelb::rheology {
 
 namespace {
-// Keys each law takes directly (besides the Fann readings).
-std::vector<std::string> own_keys(const std::string& law) {
-    if (law == Newtonian::name) return {"mu"};
-    if (law == PowerLaw::name) return {"K", "n"};
-    if (law == Bingham::name) return {"pv", "yp"};
-    if (law == HerschelBulkley::name) return {"tau0", "K", "n"};
-    return {"eta0", "eta_inf", "lambda", "n"};
+// The keys a law must be given (besides the Fann readings): its parameters without a default.
+template <class L>
+std::vector<std::string> own_keys() {
+    std::vector<std::string> k;
+    for (const auto& p : L::params())
+        if (!p.def) k.push_back(p.key);
+    return k;
 }
-const std::vector<std::string> kAllParams = {"mu", "K", "n", "pv", "yp", "tau0", "eta0", "eta_inf", "lambda"};
+// Those of every law, each once: a key given that the chosen law does not take is refused.
+std::vector<std::string> all_keys() {
+    std::vector<std::string> all;
+    for_each_type<Laws>([&]<class L>() {
+        for (auto& k : own_keys<L>())
+            if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
+    });
+    return all;
+}
 }  // namespace
 
 Model from_case(const config::Case& c) {
@@ -32,8 +40,14 @@ Model from_case(const config::Case& c) {
         const std::string k = fmt::format("rheology.fann.rpm{}", rpm);
         if (c.has(k)) readings.push_back({double(rpm), c.real(k)});
     }
-    const auto mine = own_keys(law);
-    for (auto& p : kAllParams) {
+    const std::optional<Law> found = find_law(law);
+    if (!found)
+        c.fail("rheology.law", fmt::format("\"{}\" is not a known rheology law; known laws: {}",
+                                           law, known_laws()));
+    const Law& proto = *found;
+    const auto mine =
+        std::visit([](const auto& l) { return own_keys<std::decay_t<decltype(l)>>(); }, proto);
+    for (auto& p : all_keys()) {
         const std::string k = "rheology." + p;
         if (!c.has(k)) continue;
         if (std::find(mine.begin(), mine.end(), p) == mine.end())
@@ -57,19 +71,13 @@ Model from_case(const config::Case& c) {
                                              where, law, k));
             return c.real(k);
         };
-        if (law == Newtonian::name) {
-            m.law = Newtonian{need("mu")};
-        } else if (law == PowerLaw::name) {
-            m.law = PowerLaw{need("K"), need("n")};
-        } else if (law == Bingham::name) {
-            m.law = Bingham{need("pv"), need("yp"), pm};
-        } else if (law == HerschelBulkley::name) {
-            m.law = HerschelBulkley{need("tau0"), need("K"), need("n"), pm};
-        } else if (law == Carreau::name) {
-            m.law = Carreau{need("eta0"), need("eta_inf"), need("lambda"), need("n")};
-        } else {
-            c.fail("rheology.law", "unknown law");
-        }
+        m.law = std::visit(
+            [&](auto l) -> Law {
+                for (const auto& p : l.params())
+                    l.*p.member = p.def ? c.real(std::string("rheology.") + p.key) : need(p.key);
+                return l;
+            },
+            proto);
         check(m.law, where);
     }
 

@@ -7,6 +7,7 @@
 //   time       [s]      -> / dt                  (lambda, Papanastasiou m)
 //   stress     [Pa]     -> · dt²/(rho dx²)       (yield stress)
 //   K          [Pa·s^n] -> · dt^(2-n)/(rho dx²)
+// (each parameter's Dim in its law's params(), rheology/param.hpp; to_lattice applies it).
 // The kernel (not this header) floors g*, clamps nu* to [nu_min, nu_max] and counts the
 // clamped cells, using the strain rate from the non-equilibrium moments with the previous
 // step's relaxation rate (Krüger et al., "The Lattice Boltzmann Method" (2017) §10.7.2).
@@ -16,28 +17,6 @@
 #include "bridgelb/rheology/law.hpp"
 
 namespace bridgelb::rheology {
-
-// The laws' eta() for 8 shear rates at once (lbm/simd.hpp vectors, libmvec pow/expm1), so
-// that the kernel's 8-cell path needs no scalar call per cell. Each is the formula of the
-// law's own header, term by term; tests/unit/test_lbm_simd.cpp checks them against eta().
-namespace vector_eta {
-using lbm::simd::vec8;
-inline vec8 eta(const Newtonian& l, vec8) { return lbm::simd::broadcast(l.mu); }
-inline vec8 eta(const PowerLaw& l, vec8 g) { return l.K * lbm::simd::pow(g, l.n - 1.0); }
-inline vec8 papanastasiou_factor(double m, vec8 g) {
-    const vec8 x = m * g;
-    const vec8 small = lbm::simd::broadcast(m);
-    return x < 1e-12 ? small : -lbm::simd::expm1(-x) / g;
-}
-inline vec8 eta(const Bingham& l, vec8 g) { return l.pv + l.yp * papanastasiou_factor(l.m, g); }
-inline vec8 eta(const HerschelBulkley& l, vec8 g) {
-    return l.tau0 * papanastasiou_factor(l.m, g) + l.K * lbm::simd::pow(g, l.n - 1.0);
-}
-inline vec8 eta(const Carreau& l, vec8 g) {
-    const vec8 x = l.lambda * g;
-    return l.eta_inf + (l.eta0 - l.eta_inf) * lbm::simd::pow(1.0 + x * x, 0.5 * (l.n - 1.0));
-}
-}  // namespace vector_eta
 
 /// The policy the kernel is templated on. All values lattice units.
 template <class L>
@@ -49,19 +28,13 @@ struct LatticeViscosity {
     double shear_rate_floor = 0;  ///< g* below this is raised to it (fluid at rest)
 
     double nu(double shear_rate) const { return law.eta(shear_rate); }
-    /// 8 cells at once, for laws with a vector form above (the kernel falls back to nu(double)
-    /// per lane otherwise).
-    lbm::simd::vec8 nu(lbm::simd::vec8 shear_rate) const
-        requires requires(const L& l, lbm::simd::vec8 g) { vector_eta::eta(l, g); }
-    {
-        return vector_eta::eta(law, shear_rate);
-    }
+    /// 8 cells at once, for the kernel's vector path: the law's one eta() formula at vec8
+    /// (rheology/math.hpp).
+    lbm::simd::vec8 nu(lbm::simd::vec8 shear_rate) const { return law.eta(shear_rate); }
 };
 
-/// One policy alternative per law, in the order of `Law`.
-using LatticePolicy =
-    std::variant<LatticeViscosity<Newtonian>, LatticeViscosity<PowerLaw>, LatticeViscosity<Bingham>,
-                 LatticeViscosity<HerschelBulkley>, LatticeViscosity<Carreau>>;
+/// One policy alternative per law, in the order of `Law` (the registry, rheology/law.hpp).
+using LatticePolicy = variant_of<map_t<Laws, LatticeViscosity>>;
 
 /// The law in lattice units (see the scaling above); rho [kg/m³], dx [m], dt [s].
 Law to_lattice(const Law& si, double rho, double dx, double dt);

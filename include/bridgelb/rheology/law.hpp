@@ -1,14 +1,20 @@
 #pragma once
-// The table of rheology laws, chosen at run time by their case-file name
-// (`rheology.law`). A law is a small struct with eta(gamma_dot); the variant below holds
-// one in SI units. Kernels never see this variant: rheology/lattice.hpp turns it into a
-// lattice-unit viscosity policy and std::visit calls the templated fluid step once per
-// alternative, so each law gets its own specialised kernel.
+// The registry of rheology laws, chosen at run time by their case-file name
+// (`rheology.law`). A law is one header (the shape of power_law.hpp): its name, its
+// parameters, one eta(gamma_dot) for double and vec8, and params() describing each parameter
+// (rheology/param.hpp). `Laws` below is the registry; the variant, the names, the lookup by
+// name, the case keys, the checks, JSON, description, lattice scaling and the kernel's policy
+// variant (rheology/lattice.hpp) are all generated from it. Kernels never see this variant:
+// rheology/lattice.hpp turns it into a lattice-unit viscosity policy and std::visit calls the
+// templated fluid step once per alternative, so each law gets its own specialised kernel.
+// docs/adding-a-law.md walks through adding one.
 #include <array>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <variant>
 
+#include "bridgelb/core/type_list.hpp"
 #include "bridgelb/rheology/bingham.hpp"
 #include "bridgelb/rheology/carreau.hpp"
 #include "bridgelb/rheology/herschel_bulkley.hpp"
@@ -17,14 +23,22 @@
 
 namespace bridgelb::rheology {
 
-using Law = std::variant<Newtonian, PowerLaw, Bingham, HerschelBulkley, Carreau>;
+/// The registry: one entry per law. Its order is the variant's (and the policy variant's).
+using Laws = TypeList<Newtonian, PowerLaw, Bingham, HerschelBulkley, Carreau>;
+
+using Law = variant_of<Laws>;
 
 /// Case-file names, in the variant's order.
-inline constexpr std::array<const char*, std::variant_size_v<Law>> law_names = {
-    Newtonian::name, PowerLaw::name, Bingham::name, HerschelBulkley::name, Carreau::name};
+inline constexpr auto law_names = names_of<Laws>();
 
 /// Name of the law held.
 std::string law_name(const Law& law);
+/// The registered names, "newtonian, power-law, …".
+std::string known_laws();
+/// The law called `name`, with its members' default values; nullopt for an unknown name.
+std::optional<Law> find_law(const std::string& name);
+/// Same, but an unknown name is an InputError naming `key`, the value and the known names.
+Law law_by_name(const std::string& name, const std::string& key = "rheology.law");
 
 /// Apparent dynamic viscosity [Pa·s] at shear rate gamma_dot [1/s].
 inline double eta(const Law& law, double gamma_dot) {
@@ -33,9 +47,9 @@ inline double eta(const Law& law, double gamma_dot) {
 /// Shear stress [Pa] at shear rate gamma_dot [1/s].
 inline double stress(const Law& law, double gamma_dot) { return eta(law, gamma_dot) * gamma_dot; }
 
-/// Throws InputError when a parameter is outside its physical range (n <= 0, negative
-/// yield stress or viscosity, eta_inf > eta0, m <= 0, non-finite values). `where` prefixes
-/// the message (e.g. the case file).
+/// Throws InputError when a parameter is outside its physical range (each parameter's
+/// Bound, non-finite values, and the law's own invalid() where it has one, e.g. Carreau's
+/// eta_inf > eta0 while thinning). `where` prefixes the message (e.g. the case file).
 void check(const Law& law, const std::string& where = "rheology");
 
 /// The law's parameters with units, e.g. {"law":"power-law","K":{"value":..,"unit":"Pa·s^n"},..}.

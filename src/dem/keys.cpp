@@ -1,7 +1,9 @@
 // Case-file keys of the DEM ([dem], [dem.wall], [[dem.species]], [[dem.pair]], [dem.insert],
 // [dem.inject]). Contact-law names are free text here and checked against the one law
-// registry (laws.cpp) when the system is set up, so the error lists the known laws.
+// registry (dem/laws.hpp) when the system is set up, so the error lists the known laws; the
+// keys' help lists them from the same registry.
 #include "bridgelb/config/schema.hpp"
+#include "bridgelb/dem/laws.hpp"
 
 namespace bridgelb::dem {
 namespace {
@@ -32,10 +34,16 @@ void add_dem_keys(Schema& s) {
     s.add(int_key("dem.seed", "random seed of insertion and injection", 1, 0, 9.2e18));
     s.add(string_key("dem.walls", "wall surfaces: the scene's fluid shape, or the six planes of the domain box", "scene", {"scene", "box_planes"}));
     s.add(bool_key("dem.remove_outside", "remove particles whose centre leaves the domain box (outlets)", true));
-    s.add(string_key("dem.normal", "default normal law of every pair (hooke | hertz)", "hertz"));
-    s.add(string_key("dem.tangential", "default tangential law (none | history)", "history"));
-    s.add(string_key("dem.rolling", "default rolling law (none | cdt | epsd)", "cdt"));
-    s.add(string_key("dem.cohesion", "default cohesion law (none | sjkr)", "sjkr"));
+    s.add(string_key("dem.normal",
+                     "default normal law of every pair (" + known_laws("normal", " | ") + ")",
+                     "hertz"));
+    s.add(string_key("dem.tangential",
+                     "default tangential law (" + known_laws("tangential", " | ") + ")",
+                     "history"));
+    s.add(string_key("dem.rolling", "default rolling law (" + known_laws("rolling", " | ") + ")",
+                     "cdt"));
+    s.add(string_key("dem.cohesion", "default cohesion law (" + known_laws("cohesion", " | ") + ")",
+                     "sjkr"));
 
     s.add(real_key("dem.wall.youngs_modulus", "Pa", "Young's modulus of the walls", 1e9, 0, kInf));
     s.add(real_key("dem.wall.poisson_ratio", "1", "Poisson ratio of the walls", 0.3, -1, 0.5));
@@ -81,10 +89,19 @@ void add_dem_keys(Schema& s) {
     sp.path = q + "species", sp.type = Type::StringArray, sp.help = "the two species names of the pair (\"wall\" for the walls)";
     sp.required = true, sp.array_size = 2;
     s.add(sp);
-    s.add(string_key(q + "normal", "normal law: hooke | hertz (default dem.normal)", std::nullopt));
-    s.add(string_key(q + "tangential", "tangential law: none | history (default dem.tangential)", std::nullopt));
-    s.add(string_key(q + "rolling", "rolling law: none | cdt | epsd (default dem.rolling)", std::nullopt));
-    s.add(string_key(q + "cohesion", "cohesion law: none | sjkr (default dem.cohesion)", std::nullopt));
+    s.add(string_key(q + "normal",
+                     "normal law: " + known_laws("normal", " | ") + " (default dem.normal)",
+                     std::nullopt));
+    s.add(string_key(
+        q + "tangential",
+        "tangential law: " + known_laws("tangential", " | ") + " (default dem.tangential)",
+        std::nullopt));
+    s.add(string_key(q + "rolling",
+                     "rolling law: " + known_laws("rolling", " | ") + " (default dem.rolling)",
+                     std::nullopt));
+    s.add(string_key(q + "cohesion",
+                     "cohesion law: " + known_laws("cohesion", " | ") + " (default dem.cohesion)",
+                     std::nullopt));
     s.add(real_key(q + "restitution", "1", "pair restitution in (0, 1] (default: mean of the species)", std::nullopt));
     s.add(real_key(q + "friction", "1", "pair sliding friction (default: mean of the species)", std::nullopt, 0, kInf));
     s.add(real_key(q + "rolling_friction", "1", "pair rolling friction (default: mean of the species)", std::nullopt, 0, kInf));

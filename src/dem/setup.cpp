@@ -92,23 +92,23 @@ void add_species_and_laws(const config::Case& c, System& s) {
     for (std::size_t k = 0; k < ns; ++k) s.add_species(read_species(c, k));
     s.set_wall_material({c.real("dem.wall.youngs_modulus"), c.real("dem.wall.poisson_ratio")});
     if (!(c.real("dem.wall.youngs_modulus") > 0)) c.fail("dem.wall.youngs_modulus", "must be > 0 Pa");
+    // Each law by name from the registry (dem/laws.hpp); an unknown name names its key.
     auto laws_of = [&](const std::string& prefix, const LawSet& def) {
         LawSet l = def;
-        try {
-            if (prefix.empty()) {
-                l.normal = normal_law(c.str("dem.normal"));
-                l.tangential = tangential_law(c.str("dem.tangential"));
-                l.rolling = rolling_law(c.str("dem.rolling"));
-                l.cohesion = cohesion_law(c.str("dem.cohesion"));
-            } else {
-                if (c.has(prefix + "normal")) l.normal = normal_law(c.str(prefix + "normal"));
-                if (c.has(prefix + "tangential")) l.tangential = tangential_law(c.str(prefix + "tangential"));
-                if (c.has(prefix + "rolling")) l.rolling = rolling_law(c.str(prefix + "rolling"));
-                if (c.has(prefix + "cohesion")) l.cohesion = cohesion_law(c.str(prefix + "cohesion"));
+        const std::string p = prefix.empty() ? std::string("dem.") : prefix;
+        auto pick = [&](const char* family, auto lookup, auto& out) {
+            const std::string key = p + family;
+            if (!prefix.empty() && !c.has(key)) return;  // a pair keeps the default law
+            try {
+                out = lookup(c.str(key));
+            } catch (const InputError& e) {
+                c.fail(key, e.what());
             }
-        } catch (const InputError& e) {
-            throw InputError(c.file() + ": " + (prefix.empty() ? std::string("[dem]") : prefix) + ": " + e.what());
-        }
+        };
+        pick("normal", normal_law, l.normal);
+        pick("tangential", tangential_law, l.tangential);
+        pick("rolling", rolling_law, l.rolling);
+        pick("cohesion", cohesion_law, l.cohesion);
         return l;
     };
     PairSpec def;

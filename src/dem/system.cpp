@@ -10,13 +10,8 @@
 #include <utility>
 
 #include "bridgelb/core/error.hpp"
-#include "bridgelb/dem/cohesion_sjkr.hpp"
+#include "bridgelb/dem/laws.hpp"
 #include "bridgelb/dem/neighbour.hpp"
-#include "bridgelb/dem/normal_hertz.hpp"
-#include "bridgelb/dem/normal_hooke.hpp"
-#include "bridgelb/dem/rolling_cdt.hpp"
-#include "bridgelb/dem/rolling_epsd.hpp"
-#include "bridgelb/dem/tangential_history.hpp"
 
 namespace bridgelb::dem {
 
@@ -92,7 +87,7 @@ struct Kernel {
             g.vn = vrel.dot(g.n);
             g.vt = vrel - g.vn * g.n;
             g.w_rel = c.w[i] - c.w[j];
-            if constexpr (std::is_same_v<Tr, RollingEpsd>)
+            if constexpr (needs_rolling_inertia<Tr>)
                 g.ieff = 1.0 / (1.0 / (1.4 * mi * g.ri * g.ri) + 1.0 / (1.4 * mj * g.rj * g.rj));
             const NormalResult nr = T::eval(g, cf);
             const Vec3 ft = Tn::eval(g, cf, nr, c.shear[k], dt);
@@ -122,7 +117,7 @@ struct Kernel {
         g.vn = vrel.dot(g.n);
         g.vt = vrel - g.vn * g.n;
         g.w_rel = w;
-        if constexpr (std::is_same_v<Tr, RollingEpsd>) g.ieff = 1.4 * m * r * r;
+        if constexpr (needs_rolling_inertia<Tr>) g.ieff = 1.4 * m * r * r;
         const NormalResult nr = T::eval(g, cf);
         const Vec3 ft = Tn::eval(g, cf, nr, shear, dt);
         double fc = 0;
@@ -175,16 +170,12 @@ using WallFn = void (*)(const Vec3&, const Vec3&, double, double, bool, const Wa
                         const Vec3&, const PairCoeffs&, Vec3&, Vec3&, Vec3&, Vec3&, double&, double);
 using EnergyFn = double (*)(const ContactGeom&, const PairCoeffs&);
 
-// Law index (LawSet::index) → kernel types.
+// Law index (LawSet::index) → kernel types (dem/laws.hpp).
 template <int I>
 struct KernelOf {
-    static constexpr int coh = I % 2, rol = (I / 2) % 3, tan = (I / 6) % 2, nor = I / 12;
-    using N = std::conditional_t<nor == 0, NormalHooke, NormalHertz>;
-    using Tn = std::conditional_t<tan == 0, TangentialNone, TangentialHistory>;
-    using R = std::conditional_t<rol == 0, RollingNone,
-                                 std::conditional_t<rol == 1, RollingCdt, RollingEpsd>>;
-    using C = std::conditional_t<coh == 0, CohesionNone, CohesionSjkr>;
-    using K = Kernel<N, Tn, R, C>;
+    using L = LawsOf<I>;
+    using K = Kernel<typename L::Normal, typename L::Tangential, typename L::Rolling,
+                     typename L::Cohesion>;
 };
 template <std::size_t... I>
 constexpr std::array<PairFn, sizeof...(I)> pair_table(std::index_sequence<I...>) {

@@ -19,11 +19,13 @@ inline double sjkr_area_wall(double l, double ri) { return M_PI * (ri * ri - l *
 
 struct CohesionNone {
     static constexpr const char* name = "none";
+    static constexpr const char* summary = "no cohesion";
     static double eval(const ContactGeom&, const PairCoeffs&) { return 0.0; }
 };
 
 struct CohesionSjkr {
     static constexpr const char* name = "sjkr";
+    static constexpr const char* summary = "simplified JKR, F = k A (Eqs. 5-6)";
     /// Normal force (N) along n; negative = attraction.
     static double eval(const ContactGeom& g, const PairCoeffs& c) {
         const double a = g.rj > 0 ? sjkr_area_pair(g.dist, g.ri, g.rj) : sjkr_area_wall(g.dist, g.ri);

@@ -13,6 +13,7 @@ namespace bridgelb::dem {
 
 struct NormalHertz {
     static constexpr const char* name = "hertz";
+    static constexpr const char* summary = "Hertz with restitution damping (LIGGGHTS)";
     static NormalResult eval(const ContactGeom& g, const PairCoeffs& c) {
         NormalResult r;
         const double sq = std::sqrt(g.r_eff * g.delta);

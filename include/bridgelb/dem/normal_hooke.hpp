@@ -13,6 +13,7 @@ namespace bridgelb::dem {
 
 struct NormalHooke {
     static constexpr const char* name = "hooke";
+    static constexpr const char* summary = "linear spring-dashpot, damping from restitution";
     static double stiffness(double r_eff, double m_eff, const PairCoeffs& c) {
         if (c.kn_fixed > 0) return c.kn_fixed;
         const double sr = std::sqrt(r_eff);

@@ -11,6 +11,7 @@ namespace bridgelb::dem {
 
 struct RollingNone {
     static constexpr const char* name = "none";
+    static constexpr const char* summary = "no rolling resistance";
     static Vec3 eval(const ContactGeom&, const PairCoeffs&, const NormalResult&, Vec3&, double) {
         return Vec3::Zero();
     }
@@ -18,6 +19,7 @@ struct RollingNone {
 
 struct RollingCdt {
     static constexpr const char* name = "cdt";
+    static constexpr const char* summary = "constant directional torque (Eq. 12)";
     static Vec3 eval(const ContactGeom& g, const PairCoeffs& c, const NormalResult& nr, Vec3&,
                      double) {
         const Vec3 wr = g.w_rel - g.w_rel.dot(g.n) * g.n;

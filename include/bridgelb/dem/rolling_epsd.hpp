@@ -13,6 +13,9 @@ namespace bridgelb::dem {
 
 struct RollingEpsd {
     static constexpr const char* name = "epsd";
+    static constexpr const char* summary = "elastic-plastic spring-dashpot (Ai et al. 2011)";
+    /// The kernel fills ContactGeom::ieff (the equivalent rolling inertia) for this law only.
+    static constexpr bool needs_rolling_inertia = true;
     static Vec3 eval(const ContactGeom& g, const PairCoeffs& c, const NormalResult& nr, Vec3& mk,
                      double dt) {
         const Vec3 wr = g.w_rel - g.w_rel.dot(g.n) * g.n;

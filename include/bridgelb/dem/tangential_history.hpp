@@ -12,6 +12,7 @@ namespace bridgelb::dem {
 
 struct TangentialNone {
     static constexpr const char* name = "none";
+    static constexpr const char* summary = "frictionless";
     static Vec3 eval(const ContactGeom&, const PairCoeffs&, const NormalResult&, Vec3&, double) {
         return Vec3::Zero();
     }
@@ -19,6 +20,7 @@ struct TangentialNone {
 
 struct TangentialHistory {
     static constexpr const char* name = "history";
+    static constexpr const char* summary = "spring with history, Coulomb cap";
     static Vec3 eval(const ContactGeom& g, const PairCoeffs& c, const NormalResult& nr, Vec3& s,
                      double dt) {
         // Rotate the stored spring into the tangent plane, keeping its length (the contact

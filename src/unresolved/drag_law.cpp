@@ -1,44 +1,42 @@
+// The drag-law registry's lookups and dispatch, generated from DragLaws (drag_law.hpp).
 #include "bridgelb/unresolved/drag_law.hpp"
 
 #include <fmt/format.h>
 
 #include "bridgelb/core/error.hpp"
-#include "bridgelb/unresolved/drag_di_felice.hpp"
-#include "bridgelb/unresolved/drag_gidaspow.hpp"
-#include "bridgelb/unresolved/drag_schiller_naumann.hpp"
 
 namespace bridgelb::unresolved {
 
 const std::vector<DragLawInfo>& drag_laws() {
-    static const std::vector<DragLawInfo> t{
-        {DragLaw::DiFelice, "di-felice", "Di Felice (1994): Dallavalle C_d0 with voidage function eps^-chi(Re)"},
-        {DragLaw::SchillerNaumann, "schiller-naumann", "Schiller & Naumann (1933): isolated sphere, no voidage function"},
-        {DragLaw::Gidaspow, "gidaspow", "Gidaspow (1994): Ergun below eps = 0.8, Wen & Yu above"},
-    };
+    static const std::vector<DragLawInfo> t = [] {
+        std::vector<DragLawInfo> v;
+        for_each_type<DragLaws>([&]<class L>() {
+            v.push_back({drag_law_id<L>, L::name, L::summary});
+        });
+        return v;
+    }();
     return t;
 }
 
 std::string known_drag_laws() {
-    std::string s;
-    for (auto& d : drag_laws()) s += (s.empty() ? "" : ", ") + d.name;
-    return s;
+    return join_names<DragLaws>();
 }
 
 DragLaw drag_law(const std::string& name) {
-    for (auto& d : drag_laws())
-        if (d.name == name) return d.law;
-    throw InputError(fmt::format("unknown drag law '{}' (unresolved.drag); known: {}", name, known_drag_laws()));
+    const std::size_t i = find_name<DragLaws>(name);
+    if (i == DragLaws::size)
+        throw InputError(fmt::format("unknown drag law '{}' (unresolved.drag); known: {}", name,
+                                     known_drag_laws()));
+    return DragLaw(int(i));
 }
 
-const std::string& drag_law_name(DragLaw law) { return drag_laws().at(int(law)).name; }
+const std::string& drag_law_name(DragLaw law) {
+    return drag_laws().at(std::size_t(law)).name;
+}
 
 double drag_coefficient(DragLaw law, double d, double eps, double slip, double rho, double mu) {
-    switch (law) {
-        case DragLaw::DiFelice: return di_felice::coefficient(d, eps, slip, rho, mu);
-        case DragLaw::SchillerNaumann: return schiller_naumann::coefficient(d, eps, slip, rho, mu);
-        case DragLaw::Gidaspow: return gidaspow::coefficient(d, eps, slip, rho, mu);
-    }
-    return 0;
+    return with_type_at<DragLaws>(std::size_t(law),
+                                  [&]<class L>() { return L::coefficient(d, eps, slip, rho, mu); });
 }
 
 }  // namespace bridgelb::unresolved

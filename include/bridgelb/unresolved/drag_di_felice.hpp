@@ -8,6 +8,7 @@
 // u_f is the interstitial fluid velocity, ε the local void fraction, μ the local apparent
 // viscosity. Written as f_d = β (u_f − v), with C_d0 Re = (0.63 √Re + 4.8)² so that β stays
 // finite as the slip vanishes: β = (π/8) μ d ε^(1−χ) (0.63 √Re + 4.8)².
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -36,3 +37,18 @@ inline double coefficient(double d, double eps, double slip, double rho, double 
 }
 
 }  // namespace bridgelb::unresolved::di_felice
+
+namespace bridgelb::unresolved {
+
+/// The law's registry entry (unresolved/drag_law.hpp): its case-file name (unresolved.drag)
+/// and β = coefficient(d, eps, slip, rho, mu) with the signature every drag law has.
+struct DiFeliceDrag {
+    static constexpr const char* name = "di-felice";
+    static constexpr const char* summary =
+        "Di Felice (1994): Dallavalle C_d0 with voidage function eps^-chi(Re)";
+    static double coefficient(double d, double eps, double slip, double rho, double mu) {
+        return di_felice::coefficient(d, eps, slip, rho, mu);
+    }
+};
+
+}  // namespace bridgelb::unresolved

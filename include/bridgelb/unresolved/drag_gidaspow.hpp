@@ -28,3 +28,17 @@ inline double coefficient(double d, double eps, double slip, double rho, double 
 }
 
 }  // namespace bridgelb::unresolved::gidaspow
+
+namespace bridgelb::unresolved {
+
+/// The law's registry entry (unresolved/drag_law.hpp): its case-file name (unresolved.drag)
+/// and β = coefficient(d, eps, slip, rho, mu) with the signature every drag law has.
+struct GidaspowDrag {
+    static constexpr const char* name = "gidaspow";
+    static constexpr const char* summary = "Gidaspow (1994): Ergun below eps = 0.8, Wen & Yu above";
+    static double coefficient(double d, double eps, double slip, double rho, double mu) {
+        return gidaspow::coefficient(d, eps, slip, rho, mu);
+    }
+};
+
+}  // namespace bridgelb::unresolved

@@ -1,16 +1,37 @@
 #pragma once
-// The table of drag laws, keyed by their case-file names (DESIGN §2: models chosen at run time
-// by name). Each law lives in its own header with its paper:
+// The registry of drag laws, keyed by their case-file names (DESIGN §2: models chosen at run
+// time by name). Each law lives in its own header with its paper, and is one entry of
+// `DragLaws` below:
 //   di-felice        drag_di_felice.hpp        (default; the reference study's Eqs. 8–10)
 //   schiller-naumann drag_schiller_naumann.hpp (isolated sphere, no voidage function)
 //   gidaspow         drag_gidaspow.hpp         (Ergun below ε = 0.8, Wen–Yu above)
-// All return β with f_d = β (u_f − v); any consistent unit system (SI or lattice).
+// All return β with f_d = β (u_f − v); any consistent unit system (SI or lattice). The
+// names, the lookup and its error, the key's choices and drag_coefficient() are generated
+// from the list; docs/adding-a-law.md walks through adding a law.
 #include <string>
 #include <vector>
 
+#include "bridgelb/core/type_list.hpp"
+#include "bridgelb/unresolved/drag_di_felice.hpp"
+#include "bridgelb/unresolved/drag_gidaspow.hpp"
+#include "bridgelb/unresolved/drag_schiller_naumann.hpp"
+
 namespace bridgelb::unresolved {
 
-enum class DragLaw { DiFelice = 0, SchillerNaumann = 1, Gidaspow = 2 };
+/// The registry: one entry per law. Append new laws: a law's DragLaw value is its position.
+using DragLaws = TypeList<DiFeliceDrag, SchillerNaumannDrag, GidaspowDrag>;
+
+/// A drag law: its position in DragLaws. Every value 0 .. DragLaws::size − 1 is a law; the
+/// enumerators name those C++ code picks directly and are taken from the list. A new law
+/// needs none: drag_law_id<MyDrag> is its value.
+enum class DragLaw : int {
+    DiFelice = int(index_of<DiFeliceDrag, DragLaws>),
+    SchillerNaumann = int(index_of<SchillerNaumannDrag, DragLaws>),
+    Gidaspow = int(index_of<GidaspowDrag, DragLaws>),
+};
+template <class L>
+requires(in_list<L, DragLaws>) inline constexpr DragLaw drag_law_id =
+    DragLaw(int(index_of<L, DragLaws>));
 
 struct DragLawInfo {
     DragLaw law;

@@ -22,3 +22,18 @@ inline double coefficient(double d, double eps, double slip, double rho, double 
 }
 
 }  // namespace bridgelb::unresolved::schiller_naumann
+
+namespace bridgelb::unresolved {
+
+/// The law's registry entry (unresolved/drag_law.hpp): its case-file name (unresolved.drag)
+/// and β = coefficient(d, eps, slip, rho, mu) with the signature every drag law has.
+struct SchillerNaumannDrag {
+    static constexpr const char* name = "schiller-naumann";
+    static constexpr const char* summary =
+        "Schiller & Naumann (1933): isolated sphere, no voidage function";
+    static double coefficient(double d, double eps, double slip, double rho, double mu) {
+        return schiller_naumann::coefficient(d, eps, slip, rho, mu);
+    }
+};
+
+}  // namespace bridgelb::unresolved

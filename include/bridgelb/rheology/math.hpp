@@ -8,7 +8,7 @@
 //
 // The double overloads are the <cmath> calls, so the scalar η is bitwise the plain formula;
 // the vec8 ones are lbm/simd.hpp's (glibc libmvec with AVX-512, ≤ 4 ulp; the scalar call per
-// lane otherwise). tests/unit/test_rheology_registry.cpp checks, for every registered law,
+// lane otherwise). tests/unit/test_law_registries.cpp checks, for every registered law,
 // that the two agree to 1e-14 relative over the lattice's shear rates.
 #include <cmath>
 #include <concepts>

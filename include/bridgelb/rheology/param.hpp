@@ -9,7 +9,7 @@
 // same key (K, n, papanastasiou_m); the key is then described once, with the help of the
 // first law in the registry that takes it, prefixed by the names of all of them
 // ("power-law / herschel-bulkley: consistency index K"); unit, bound and default must agree
-// (tests/unit/test_rheology_registry.cpp checks it).
+// (tests/unit/test_law_registries.cpp checks it).
 #include <optional>
 
 namespace bridgelb::rheology {

@@ -9,6 +9,7 @@
 // kernel table, the lookup by name and its error, the case keys' help) is generated from the
 // lists. Append a new law at the end of its list: ids, and so the order the kernel groups
 // contacts in, stay as they are for the existing laws. docs/adding-a-law.md walks through it.
+#include <concepts>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,39 @@ using NormalLaws = TypeList<NormalHooke, NormalHertz>;
 using TangentialLaws = TypeList<TangentialNone, TangentialHistory>;
 using RollingLaws = TypeList<RollingNone, RollingCdt, RollingEpsd>;
 using CohesionLaws = TypeList<CohesionNone, CohesionSjkr>;
+
+// What a law of each family must have, so that a law that does not fit its list fails here,
+// with the family named, rather than deep in the kernel.
+template <class L>
+concept NamedLaw = requires {
+    { L::name } -> std::convertible_to<const char*>;
+    { L::summary } -> std::convertible_to<const char*>;
+};
+/// Normal force, stiffnesses and damping of the contact; the elastic energy stored in it.
+template <class L>
+concept NormalModel = NamedLaw<L> && requires(const ContactGeom& g, const PairCoeffs& c) {
+    { L::eval(g, c) } -> std::same_as<NormalResult>;
+    { L::energy(g, c) } -> std::convertible_to<double>;
+};
+/// Tangential force (tangential) or torque (rolling) on i, updating the contact's history.
+template <class L>
+concept HistoryModel = NamedLaw<L> && requires(const ContactGeom& g, const PairCoeffs& c,
+                                               const NormalResult& nr, Vec3& h, double dt) {
+    { L::eval(g, c, nr, h, dt) } -> std::convertible_to<Vec3>;
+};
+/// Extra normal force along n (negative: attraction).
+template <class L>
+concept CohesionModel = NamedLaw<L> && requires(const ContactGeom& g, const PairCoeffs& c) {
+    { L::eval(g, c) } -> std::convertible_to<double>;
+};
+static_assert([]<class... L>(TypeList<L...>) { return (NormalModel<L> && ...); }(NormalLaws{}),
+              "every entry of NormalLaws needs name, summary, eval(g, c) and energy(g, c)");
+static_assert([]<class... L>(TypeList<L...>) { return (HistoryModel<L> && ...); }(TangentialLaws{}),
+              "every entry of TangentialLaws needs name, summary and eval(g, c, nr, spring, dt)");
+static_assert([]<class... L>(TypeList<L...>) { return (HistoryModel<L> && ...); }(RollingLaws{}),
+              "every entry of RollingLaws needs name, summary and eval(g, c, nr, spring, dt)");
+static_assert([]<class... L>(TypeList<L...>) { return (CohesionModel<L> && ...); }(CohesionLaws{}),
+              "every entry of CohesionLaws needs name, summary and eval(g, c)");
 
 // A law's id: its position in its family's list. Every value 0 .. size − 1 is a law; the
 // enumerators name the laws C++ code picks directly (tests, validation cases) and are taken

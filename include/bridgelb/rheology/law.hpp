@@ -9,9 +9,11 @@
 // templated fluid step once per alternative, so each law gets its own specialised kernel.
 // docs/adding-a-law.md walks through adding one.
 #include <array>
+#include <concepts>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 
 #include "bridgelb/core/type_list.hpp"
@@ -25,6 +27,19 @@ namespace bridgelb::rheology {
 
 /// The registry: one entry per law. Its order is the variant's (and the policy variant's).
 using Laws = TypeList<Newtonian, PowerLaw, Bingham, HerschelBulkley, Carreau>;
+
+/// What every entry of Laws must have (a law that lacks one fails here, not in the kernel).
+template <class L>
+concept RheologyLaw = std::is_aggregate_v<L> && requires(const L& l, double g, math::vec8 v) {
+    { L::name } -> std::convertible_to<const char*>;
+    { l.eta(g) } -> std::same_as<double>;
+    { l.eta(v) } -> std::same_as<math::vec8>;
+    { L::params()[0] } -> std::convertible_to<Param<L>>;
+    { L::example() } -> std::same_as<L>;
+};
+static_assert([]<class... L>(TypeList<L...>) { return (RheologyLaw<L> && ...); }(Laws{}),
+              "every entry of rheology::Laws needs name, eta(double), eta(vec8), params() and "
+              "example() (see power_law.hpp)");
 
 using Law = variant_of<Laws>;
 

@@ -8,6 +8,7 @@
 // All return β with f_d = β (u_f − v); any consistent unit system (SI or lattice). The
 // names, the lookup and its error, the key's choices and drag_coefficient() are generated
 // from the list; docs/adding-a-law.md walks through adding a law.
+#include <concepts>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,16 @@ namespace bridgelb::unresolved {
 
 /// The registry: one entry per law. Append new laws: a law's DragLaw value is its position.
 using DragLaws = TypeList<DiFeliceDrag, SchillerNaumannDrag, GidaspowDrag>;
+
+/// What every entry of DragLaws must have.
+template <class L>
+concept DragModel = requires(double d, double eps, double slip, double rho, double mu) {
+    { L::name } -> std::convertible_to<const char*>;
+    { L::summary } -> std::convertible_to<const char*>;
+    { L::coefficient(d, eps, slip, rho, mu) } -> std::same_as<double>;
+};
+static_assert([]<class... L>(TypeList<L...>) { return (DragModel<L> && ...); }(DragLaws{}),
+              "every entry of DragLaws needs name, summary and coefficient(d, eps, slip, rho, mu)");
 
 /// A drag law: its position in DragLaws. Every value 0 .. DragLaws::size − 1 is a law; the
 /// enumerators name those C++ code picks directly and are taken from the list. A new law

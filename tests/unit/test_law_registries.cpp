@@ -76,24 +76,24 @@ TEST(TypeList, IndexNamesAndDispatch) {
 // ---------------------------------------------------------------- rheology
 
 TEST(RheologyRegistry, UnknownLawIsRefusedListingTheKnownNames) {
-    const std::string e = message_of([] { rheology::law_by_name("casson"); });
+    const std::string e = message_of([] { rheology::law_by_name("no-such-law"); });
     EXPECT_TRUE(contains(e, "rheology.law")) << e;
-    EXPECT_TRUE(contains(e, "\"casson\"")) << e;
+    EXPECT_TRUE(contains(e, "\"no-such-law\"")) << e;
     for (const char* name : rheology::law_names) EXPECT_TRUE(contains(e, name)) << e;
-    EXPECT_FALSE(rheology::find_law("casson").has_value());
+    EXPECT_FALSE(rheology::find_law("no-such-law").has_value());
 
     // Through a case file (the schema's choices, generated from the same names) ...
     const std::string c = message_of([] {
-        auto cs = config::Case::parse("[rheology]\nlaw = \"casson\"\n", "mud.toml");
+        auto cs = config::Case::parse("[rheology]\nlaw = \"no-such-law\"\n", "mud.toml");
         rheology::from_case(cs);
     });
     EXPECT_TRUE(contains(c, "rheology.law")) << c;
-    EXPECT_TRUE(contains(c, "casson")) << c;
+    EXPECT_TRUE(contains(c, "no-such-law")) << c;
     for (const char* name : rheology::law_names) EXPECT_TRUE(contains(c, name)) << c;
 
     // ... and through the Fann fit, which takes the law by name too.
-    const std::string f = message_of([] { rheology::fit_fann({{600, 50}, {300, 30}}, "casson"); });
-    EXPECT_TRUE(contains(f, "casson")) << f;
+    const std::string f = message_of([] { rheology::fit_fann({{600, 50}, {300, 30}}, "no-such-law"); });
+    EXPECT_TRUE(contains(f, "no-such-law")) << f;
     for (const char* name : rheology::law_names) EXPECT_TRUE(contains(f, name)) << f;
 }
 
@@ -262,13 +262,20 @@ TEST(DemRegistry, KernelIndexRoundTripsAndRegistryListsEveryLaw) {
     const std::size_t total = dem::NormalLaws::size + dem::TangentialLaws::size +
                               dem::RollingLaws::size + dem::CohesionLaws::size;
     EXPECT_EQ(dem::law_registry().size(), total);
-    // The ids of the existing laws are their old enum values (kernel grouping order).
+    // The ids of the existing laws are their enum values from before the registry (new laws
+    // are appended), and index() orders combinations lexicographically whatever the list
+    // sizes, so the kernel groups the contacts of existing laws in the same order.
+    EXPECT_EQ(int(dem::NormalLaw::Hooke), 0);
     EXPECT_EQ(int(dem::NormalLaw::Hertz), 1);
+    EXPECT_EQ(int(dem::TangentialLaw::History), 1);
+    EXPECT_EQ(int(dem::RollingLaw::Cdt), 1);
     EXPECT_EQ(int(dem::RollingLaw::Epsd), 2);
-    EXPECT_EQ((dem::LawSet{dem::NormalLaw::Hertz, dem::TangentialLaw::History,
-                           dem::RollingLaw::Epsd, dem::CohesionLaw::Sjkr})
+    EXPECT_EQ(int(dem::CohesionLaw::Sjkr), 1);
+    using S = dem::LawSet;
+    EXPECT_EQ((S{dem::NormalLaw::Hertz, dem::TangentialLaw::History, dem::RollingLaw::Epsd,
+                 dem::CohesionLaw::Sjkr})
                   .index(),
-              ((1 * 2 + 1) * 3 + 2) * 2 + 1);
+              ((1 * S::kT + 1) * S::kR + 2) * S::kC + 1);
 }
 
 TEST(DemRegistry, CaseKeysListTheRegisteredLaws) {
@@ -287,13 +294,13 @@ TEST(DemRegistry, CaseKeysListTheRegisteredLaws) {
 // ---------------------------------------------------------------- drag
 
 TEST(DragRegistry, UnknownLawIsRefusedListingTheKnownNames) {
-    const std::string e = message_of([] { unresolved::drag_law("stokes"); });
+    const std::string e = message_of([] { unresolved::drag_law("no-such-law"); });
     EXPECT_TRUE(contains(e, "unresolved.drag")) << e;
-    EXPECT_TRUE(contains(e, "'stokes'")) << e;
+    EXPECT_TRUE(contains(e, "'no-such-law'")) << e;
     for (const char* n : names_of<unresolved::DragLaws>()) EXPECT_TRUE(contains(e, n)) << e;
     const std::string o =
-        message_of([] { unresolved::make_options("stokes", 0, 1e-3, 1e-4, 0.3, 1.0); });
-    EXPECT_TRUE(contains(o, "stokes")) << o;
+        message_of([] { unresolved::make_options("no-such-law", 0, 1e-3, 1e-4, 0.3, 1.0); });
+    EXPECT_TRUE(contains(o, "no-such-law")) << o;
     // The key's choices come from the same list.
     const config::Key* k = config::schema().find("unresolved.drag");
     ASSERT_NE(k, nullptr);

@@ -92,7 +92,9 @@ TEST(RheologyRegistry, UnknownLawIsRefusedListingTheKnownNames) {
     for (const char* name : rheology::law_names) EXPECT_TRUE(contains(c, name)) << c;
 
     // ... and through the Fann fit, which takes the law by name too.
-    const std::string f = message_of([] { rheology::fit_fann({{600, 50}, {300, 30}}, "no-such-law"); });
+    const std::string f = message_of([] {
+        rheology::fit_fann({{600, 50}, {300, 30}}, "no-such-law");
+    });
     EXPECT_TRUE(contains(f, "no-such-law")) << f;
     for (const char* name : rheology::law_names) EXPECT_TRUE(contains(f, name)) << f;
 }

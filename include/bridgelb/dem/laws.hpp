@@ -1,7 +1,7 @@
 #pragma once
 // The one registry of contact laws, keyed by their case-file names (as LAMMPS's granular
 // sub-models are). A species pair picks one law per family; the force kernel is a template
-// instantiated once per combination (src/dem/system.cpp), chosen through LawSet::index().
+// instantiated once per combination (Kernel in src/dem/system.cpp), chosen through LawSet::index().
 //
 // The registry is the four lists below, one entry per law. A law is one header (the shape of
 // rolling_epsd.hpp: `name`, `summary`, a static `eval` with its family's signature); its id

@@ -1,13 +1,13 @@
 #pragma once
-// The registry of drag laws, keyed by their case-file names (DESIGN §2: models chosen at run
-// time by name). Each law lives in its own header with its paper, and is one entry of
-// `DragLaws` below:
+// The table of drag laws, keyed by their case-file names (docs/design.md §2: models chosen at run time
+// by name). Each law lives in its own header with its paper:
 //   di-felice        drag_di_felice.hpp        (default; the reference study's Eqs. 8–10)
 //   schiller-naumann drag_schiller_naumann.hpp (isolated sphere, no voidage function)
 //   gidaspow         drag_gidaspow.hpp         (Ergun below ε = 0.8, Wen–Yu above)
-// All return β with f_d = β (u_f − v); any consistent unit system (SI or lattice). The
-// names, the lookup and its error, the key's choices and drag_coefficient() are generated
-// from the list; docs/adding-a-law.md walks through adding a law.
+// All return β with f_d = β (u_f − v); any consistent unit system (SI or lattice).
+// The table is `DragLaws` below, one entry per law; the names, the lookup and its error, the
+// key's choices and drag_coefficient() are generated from it; docs/adding-a-law.md walks
+// through adding a law.
 #include <concepts>
 #include <string>
 #include <vector>

@@ -6,6 +6,7 @@
 //
 // Each type of a name-keyed list has `static constexpr const char* name`.
 #include <array>
+#include <concepts>  // the registries state what an entry needs as concepts
 #include <cstddef>
 #include <stdexcept>
 #include <string>

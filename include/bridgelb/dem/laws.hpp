@@ -2,14 +2,6 @@
 // The one registry of contact laws, keyed by their case-file names (as LAMMPS's granular
 // sub-models are). A species pair picks one law per family; the force kernel is a template
 // instantiated once per combination (Kernel in src/dem/system.cpp), chosen through LawSet::index().
-//
-// The registry is the four lists below, one entry per law. A law is one header (the shape of
-// rolling_epsd.hpp: `name`, `summary`, a static `eval` with its family's signature); its id
-// in its family is its position in the list, and everything else (the enums' range, the
-// kernel table, the lookup by name and its error, the case keys' help) is generated from the
-// lists. Append a new law at the end of its list: ids, and so the order the kernel groups
-// contacts in, stay as they are for the existing laws. docs/adding-a-law.md walks through it.
-#include <concepts>
 #include <string>
 #include <vector>
 
@@ -23,13 +15,19 @@
 
 namespace bridgelb::dem {
 
+// The registry is the four lists below, one entry per law. A law is one header (the shape of
+// rolling_epsd.hpp: `name`, `summary`, a static `eval` with its family's signature); its id
+// in its family is its position in the list, and everything else (the enums' range, the
+// kernel table, the lookup by name and its error, the case keys' help) is generated from the
+// lists. Append a new law at the end of its list: ids, and so the order the kernel groups
+// contacts in, stay as they are for the existing laws. docs/adding-a-law.md walks through it.
 using NormalLaws = TypeList<NormalHooke, NormalHertz>;
 using TangentialLaws = TypeList<TangentialNone, TangentialHistory>;
 using RollingLaws = TypeList<RollingNone, RollingCdt, RollingEpsd>;
 using CohesionLaws = TypeList<CohesionNone, CohesionSjkr>;
 
 // What a law of each family must have, so that a law that does not fit its list fails here,
-// with the family named, rather than deep in the kernel.
+// with the family named, rather than deep in the kernel (<concepts> via core/type_list.hpp).
 template <class L>
 concept NamedLaw = requires {
     { L::name } -> std::convertible_to<const char*>;

@@ -1,10 +1,13 @@
 # Validation cases of the unresolved (drag-based CFD-DEM) mode that fit CI (≤ ~60 s on 2 cores,
-# Release). terminal-unresolved (~2.5 min), hindered-settling (~3 min) and
-# ergun-fluidised (~8 min at 1 thread) run from `bridgelb validate NAME`; ergun-difelice documents a known shortfall of the Di Felice law against
-# Ergun (−15 to −17%, docs/validation/unresolved.md) and is not listed.
+# Release). On the one fluid terminal-unresolved takes ~4 s and hindered-settling ~34 s (1 thread);
+# ergun-fluidised (~8 min at 1 thread) runs from `bridgelb validate NAME`; ergun-difelice documents
+# a known shortfall of the Di Felice law against Ergun (−15 to −17%, docs/validation/unresolved.md)
+# and is not listed.
 bridgelb_add_validation(difelice-chi TIMEOUT 30)
 bridgelb_add_validation(momentum-balance-unresolved TIMEOUT 120)
 bridgelb_add_validation(ergun TIMEOUT 120)
+bridgelb_add_validation(terminal-unresolved TIMEOUT 120)
+bridgelb_add_validation(hindered-settling TIMEOUT 240)
 # One fluid for every mode (issue 14): the unresolved mode's fluid against analytic slot flows,
 # and the three modes' clean-mud loss rate on the mouth geometry (equal to 1e-10; ~30 s).
 bridgelb_add_validation(unresolved-powerlaw-slot TIMEOUT 60)

@@ -147,9 +147,12 @@ TEST(PorousFluid, UnitVoidFractionIsThePlainFluid) {
                     worst = std::max(worst, std::abs(ua[k] - ub[k])),
                     scale = std::max(scale, std::abs(ua[k]));
             }
+    // Round-off only: the two branches order a few operations differently (U = (j + F/2)/(ρ + K/2ε)
+    // against (j + F/2)/ρ), so builds with other vector paths (the sanitizer build has no AVX)
+    // differ in the last bits of ρ; 1e-10 relative is issue 14's "same solver" gate.
     EXPECT_GT(scale, 1e-5);
-    EXPECT_LT(worst, 1e-12 * scale);
-    EXPECT_NEAR(a.volume_flux(1, 11), b.volume_flux(1, 11), 1e-12 * std::abs(a.volume_flux(1, 11)));
+    EXPECT_LT(worst, 1e-10 * scale);
+    EXPECT_NEAR(a.volume_flux(1, 11), b.volume_flux(1, 11), 1e-10 * std::abs(a.volume_flux(1, 11)));
 }
 
 #include "bridgelb/lbm/simd.hpp"

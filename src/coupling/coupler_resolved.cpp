@@ -165,12 +165,7 @@ class ResolvedCoupler final : public Coupler {
 
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
-        const auto& fl = *fs_.fluid;
-        const std::size_t n = std::size_t(s_.nx) * s_.ny * s_.nz;
-        pressure.resize(n), flags.resize(n);
-        fl.fill_density(pressure);
-        for (double& v : pressure) v = conv_.lattice_density_to_pressure(v);
-        fl.fill_flags(flags);
+        fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
     }
 
     void summarise(nlohmann::json& j) const override {

@@ -132,4 +132,13 @@ std::array<long long, 2> step_mud(lbm::Fluid<double>& fl, const std::optional<rh
     return clamp;
 }
 
+void fill_pressure_and_flags(const lbm::Fluid<double>& fl, const units::Converter& conv,
+                             std::vector<double>& pressure, std::vector<std::uint8_t>& flags) {
+    const std::size_t n = std::size_t(fl.grid().interior_cells());
+    pressure.resize(n), flags.resize(n);
+    fl.fill_density(pressure);
+    for (double& v : pressure) v = conv.lattice_density_to_pressure(v);
+    fl.fill_flags(flags);
+}
+
 }  // namespace bridgelb::coupling

@@ -22,6 +22,11 @@ struct FluidSetup {
 
 FluidSetup make_fluid(const config::Case& c, const LatticeSetup& s, const units::Converter& conv);
 
+/// Pressure (Pa, the dynamic pressure the fluid solves for) and flags of every interior cell,
+/// laid out as lbm::Fluid::fill_density: what Coupler::fill_pressure returns in every mode.
+void fill_pressure_and_flags(const lbm::Fluid<double>& fl, const units::Converter& conv,
+                             std::vector<double>& pressure, std::vector<std::uint8_t>& flags);
+
 /// One step of the case's mud, as every mode steps it: the Newtonian kernel, or (local: a
 /// non-Newtonian mud) the law's lattice viscosity policy, one kernel per law. Returns the cells
 /// whose viscosity was clamped low and high this step.

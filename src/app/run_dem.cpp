@@ -17,6 +17,7 @@
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
+#include "bridgelb/parallel/digest.hpp"
 #include "bridgelb/version.hpp"
 
 namespace bridgelb::app {
@@ -37,12 +38,6 @@ void describe(const dem::CaseSetup& s) {
 
 // What a run on several ranks does not decompose yet is refused, naming the key.
 void refuse_on_ranks(const config::Case& c, const dem::CaseSetup& setup) {
-    if (c.integer("checkpoint.every_steps") > 0)
-        c.fail("checkpoint.every_steps",
-               fmt::format("{}: the dry DEM mode writes no checkpoints on several MPI ranks yet "
-                           "(the grains are not gathered into one checkpoint); set it to 0 or run "
-                           "on one rank",
-                           c.integer("checkpoint.every_steps")));
     if (!setup.injectors.empty())
         c.fail("dem.inject.enabled",
                "injection ([dem.inject], [[dem.inject.inlet]]) is not decomposed over MPI ranks "
@@ -74,35 +69,15 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
                  const std::function<void(const dem::System&)>& finished) {
     const int nranks = parallel::size();
     const bool root = parallel::rank() == 0;
-    if (nranks > 1 && !opt.restart.empty())
-        throw InputError(
-            "--restart: the dry DEM mode does not restart on several MPI ranks yet; "
-            "continue the run on one rank (without mpirun)");
     Checkpointing ck(c, opt, "dem");  // validates a --restart file before anything is written
     auto setup = dem::setup_from_case(c);
     if (root) describe(setup);
     dem::System& s = *setup.system;
-    // Several ranks: every rank inserted the same grains (same seed); each keeps those whose
-    // centre is in its block, and the exchange lays out the ghosts at the first list build.
-    std::unique_ptr<parallel::DemExchange> exchange;
-    if (nranks > 1) {
-        refuse_on_ranks(c, setup);
-        const auto& P = s.particles();
-        double rmin = std::numeric_limits<double>::infinity(), rmax = 0;
-        for (double r : P.r) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
-        const double range = 2 * rmax + (P.size() > 0 ? s.skin_for(rmin) : 0.0);
-        auto blocks = parallel::DemBlocks::split(setup.lo, setup.hi, nranks, opt.ranks_grid, range);
-        exchange = std::make_unique<parallel::DemExchange>(blocks);
-        const int me = parallel::rank();
-        s.remove_particles([&](std::size_t i) { return blocks.owner(P.x[i]) != me; });
-        s.set_exchange(exchange.get());
-        if (root)
-            std::cout << fmt::format("DEM on {} ranks: {} (contact range {:.4g} mm)\n", nranks,
-                                     blocks.describe(), 1e3 * range);
-    }
+    if (nranks > 1) refuse_on_ranks(c, setup);
     const std::string name = c.str("simulation.name");
     const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
-    // Restart: particles, contact history, injector and the output counters from the checkpoint.
+    // Restart: particles, contact history, injector and the output counters from the checkpoint
+    // (the whole system's, whatever rank count wrote it: every rank reads all of it).
     int frame = 0;
     double next_out = setup.output_interval;
     nlohmann::json frames = nlohmann::json::array();  // the .pvd entries so far: [t, file, part]
@@ -112,9 +87,30 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
         const auto m = nlohmann::json::parse(d.monitors_json);
         frame = m.at("frame"), next_out = m.at("next_out"), frames = m.at("frames");
         restore_injectors(setup.injectors, d, opt.restart);
-        keep_csv_rows_upto(dir + "/" + name + "-dem.csv", s.time(),
-                           1e-8);  // one rank: restarts are refused on several
-        std::cout << fmt::format("restarted from {} at t = {:.6g} s (step {})\n", opt.restart, s.time(), s.steps());
+        if (root) {
+            keep_csv_rows_upto(dir + "/" + name + "-dem.csv", s.time(), 1e-8);
+            std::cout << fmt::format("restarted from {} at t = {:.6g} s (step {})\n", opt.restart,
+                                     s.time(), s.steps());
+        }
+    }
+    // Several ranks: every rank holds the same whole system (the same insertion and seed, or
+    // the checkpoint); each keeps the grains whose centre is in its block with their contact
+    // history and forces, and the exchange lays out the ghosts at the first list build.
+    std::unique_ptr<parallel::DemExchange> exchange;
+    if (nranks > 1) {
+        const auto& P = s.particles();
+        double rmin = std::numeric_limits<double>::infinity(), rmax = 0;
+        for (double r : P.r) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
+        const double skin = s.skin() > 0 ? s.skin() : s.skin_for(rmin);
+        const double range = 2 * rmax + (P.size() > 0 ? skin : 0.0);
+        auto blocks = parallel::DemBlocks::split(setup.lo, setup.hi, nranks, opt.ranks_grid, range);
+        exchange = std::make_unique<parallel::DemExchange>(blocks);
+        const int me = parallel::rank();
+        s.keep_share([&](std::size_t i) { return blocks.owner(P.x[i]) == me; });
+        s.set_exchange(exchange.get());
+        if (root)
+            std::cout << fmt::format("DEM on {} ranks: {} (contact range {:.4g} mm)\n", nranks,
+                                     blocks.describe(), 1e3 * range);
     }
     // Rank 0 alone writes the series, the frames and the summary (ranks writing one file race).
     std::optional<io::PvdSeries> pvd;
@@ -155,10 +151,22 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
         auto d = ck.driver_state(s.steps(), s.time());
         d.monitors_json = nlohmann::json{{"frame", frame}, {"next_out", next_out}, {"frames", frames}}.dump();
         save_injectors(setup.injectors, d, d.monitors_json);
-        return ck.write(d, [&](io::CheckpointWriter& w) {
-            auto g = w.part("dem");
-            io::save_dem(g, s.export_state());
-        });
+        if (nranks == 1)
+            return ck.write(d, [&](io::CheckpointWriter& w) {
+                auto g = w.part("dem");
+                io::save_dem(g, s.export_state());
+            });
+        // Collective: the grains gathered on rank 0, which writes the whole system's state (the
+        // other ranks return an empty path).
+        const auto all = parallel::gather_state(s);
+        std::string path;
+        if (root)
+            path = ck.write(d, [&](io::CheckpointWriter& w) {
+                auto g = w.part("dem");
+                io::save_dem(g, all);
+            });
+        parallel::barrier();
+        return path;
     };
     if (!ck.restarting()) {
         s.compute_forces();
@@ -188,17 +196,14 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
         }
         if (nranks > 1) {
             // A signal reaches the ranks at different steps: they agree here and stop together
-            // (no checkpoint on several ranks yet).
+            // with one checkpoint.
             int sig = 0;
             for (double v : parallel::all_gather(double(ck.stop_signal())))
                 sig = std::max(sig, int(v));
             if (sig > 0) {
-                if (root)
-                    std::cout << fmt::format(
-                        "\nstopped by signal {} at t = {:.6g} s (step {}); no "
-                        "checkpoint on several ranks\n",
-                        sig, s.time(), s.steps());
-                return 128 + sig;
+                const std::string path = checkpoint();
+                if (opt.progress && root) std::cout << "\n";
+                return root ? ck.stopped(sig, s.steps(), s.time(), path) : 128 + sig;
             }
         } else if (const int sig = ck.stop_signal()) {
             if (opt.progress) std::cout << "\n";
@@ -227,6 +232,7 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
     const auto end = reduced(dem::energy_row(s));
     const auto all_steps = nranks > 1 ? parallel::sum(psteps) : psteps;
     const auto moved = exchange ? parallel::sum(exchange->stats().moved) : 0;
+    const auto digest = parallel::sum_wrapping(parallel::grains_digest(s));
     if (!root) {
         if (finished) finished(s);
         return 0;
@@ -251,7 +257,9 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
                               {"mean_coordination", end.mean_coordination()},
                               {"kinetic_energy_J", end.kinetic},
                               {"wall_time_s", wall},
-                              {"particle_steps_per_s", all_steps / std::max(wall, 1e-9)}};
+                              {"particle_steps_per_s", all_steps / std::max(wall, 1e-9)},
+                              // parallel/digest.hpp: equal across rank counts when x, v, ω are
+                              {"grains_digest", fmt::format("{:016x}", digest)}};
     if (exchange) {
         const auto& x = exchange->stats();
         summary["ranks"] = nranks;

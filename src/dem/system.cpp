@@ -8,6 +8,7 @@
 #include <limits>
 #include <tuple>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 
 #include "bridgelb/core/error.hpp"
@@ -794,6 +795,26 @@ void System::forces(double dt, bool kick) {
 void System::exchange_and_rebuild() {
     if (exchange_) exchange_->migrate(*this);
     rebuild();
+    if (!forces_kept_) return;
+    forces_kept_ = false;
+    // keep_share's forces hold again when every owned grain has one (ghosts: their owners').
+    Impl& I = *impl_;
+    const std::size_t n = p_.size();
+    std::vector<Vec3> fc(n, Vec3::Zero()), tc(n, Vec3::Zero());
+    bool all = true;
+    for (std::size_t i = 0; i < n && all; ++i) {
+        if (p_.ghost[i]) continue;
+        auto it = std::lower_bound(
+            kept_forces_.begin(), kept_forces_.end(), p_.id[i],
+            [](const auto& e, std::int64_t id) { return std::get<0>(e) < id; });
+        all = it != kept_forces_.end() && std::get<0>(*it) == p_.id[i];
+        if (all) fc[i] = std::get<1>(*it), tc[i] = std::get<2>(*it);
+    }
+    kept_forces_.clear();
+    if (!all) return;
+    I.fc = std::move(fc), I.tc = std::move(tc);
+    forces_valid_ = true;
+    refresh_totals();
 }
 
 void System::compute_forces() {
@@ -943,7 +964,27 @@ std::vector<ContactHistory> System::contact_history() const {
 }
 
 void System::carry_history(std::vector<ContactHistory> h) {
-    impl_->carried = std::move(h);
+    auto& c = impl_->carried;
+    if (c.empty())
+        c = std::move(h);
+    else
+        c.insert(c.end(), h.begin(), h.end());
+}
+
+void System::keep_share(const std::function<bool(std::size_t)>& keep) {
+    Impl& I = *impl_;
+    std::vector<ContactHistory> hist = contact_history();
+    std::vector<std::tuple<std::int64_t, Vec3, Vec3>> kept;
+    const bool valid = forces_valid_ && I.fc.size() == p_.size();
+    if (valid)
+        for (std::size_t i = 0; i < p_.size(); ++i)
+            if (keep(i)) kept.emplace_back(p_.id[i], I.fc[i], I.tc[i]);
+    remove_particles([&](std::size_t i) { return !keep(i); });
+    carry_history(std::move(hist));
+    std::sort(kept.begin(), kept.end(),
+              [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    kept_forces_ = std::move(kept);
+    forces_kept_ = valid;  // a block without grains keeps valid (no) forces too
 }
 
 std::vector<ContactInfo> System::contacts() const {
@@ -1046,6 +1087,30 @@ SystemState System::export_state() const {
         s.wall_shear = flat3(I.wshear), s.wall_roll = flat3(I.wroll),
         s.wall_point = flat3(I.wpoint);
         s.wall_fn = I.wfn, s.wall_touch = I.wtouch;
+    } else {
+        // No lists (a restart's or a migration's state before its first build): the springs
+        // waiting for that build, as the touching contacts import_state reads them back from.
+        std::unordered_map<std::int64_t, std::int64_t> at;
+        for (std::size_t i = 0; i < p_.size(); ++i) at[p_.id[i]] = std::int64_t(i);
+        for (const auto& h : I.carried) {
+            const auto a = at.find(h.a);
+            if (a == at.end()) continue;
+            if (h.b >= 0) {
+                const auto b = at.find(h.b);
+                if (b == at.end()) continue;
+                s.pair_i.push_back(a->second), s.pair_j.push_back(b->second);
+                for (int k = 0; k < 3; ++k)
+                    s.pair_shear.push_back(h.shear[k]), s.pair_roll.push_back(h.roll[k]);
+                s.pair_fn.push_back(0.0), s.pair_touch.push_back(1);
+            } else {
+                s.wall_particle.push_back(a->second), s.wall_index.push_back(-1 - h.b);
+                s.wall_slot.push_back(h.slot);
+                for (int k = 0; k < 3; ++k)
+                    s.wall_shear.push_back(h.shear[k]), s.wall_roll.push_back(h.roll[k]),
+                        s.wall_point.push_back(0.0);
+                s.wall_fn.push_back(0.0), s.wall_touch.push_back(1);
+            }
+        }
     }
     s.wall_enabled.resize(walls_.size());
     for (std::size_t k = 0; k < walls_.size(); ++k) s.wall_enabled[k] = walls_[k].enabled ? 1 : 0;
@@ -1135,7 +1200,27 @@ void System::import_state(const SystemState& s) {
         I.wfn = s.wall_fn, I.wtouch = s.wall_touch;
         I.wft.assign(nw, Vec3::Zero());  // not in the state: the next force evaluation fills it
     }
-    const bool with_forces = lists && s.forces_valid != 0;
+    if (!lists) {
+        // A state without lists (one gathered from several ranks) holds the touching contacts
+        // in the pair and wall arrays: their springs go by ids to the first list build.
+        const std::size_t np = s.pair_i.size(), nw = s.wall_particle.size();
+        const auto pi = rd.index("pair_i", s.pair_i, np, nn, "particle index");
+        const auto pj = rd.index("pair_j", s.pair_j, np, nn, "particle index");
+        const auto sh = rd.vec3("pair_shear", s.pair_shear, np);
+        const auto ro = rd.vec3("pair_roll", s.pair_roll, np);
+        for (std::size_t k = 0; k < np; ++k)
+            I.carried.push_back({p.id[std::size_t(pi[k])], p.id[std::size_t(pj[k])], 0, sh[k], ro[k]});
+        const auto wp = rd.index("wall_particle", s.wall_particle, nw, nn, "particle index");
+        const auto ww =
+            rd.index("wall_index", s.wall_index, nw, std::int64_t(walls_.size()), "wall index");
+        rd.size("wall_slot", s.wall_slot.size(), nw);
+        const auto wsh = rd.vec3("wall_shear", s.wall_shear, nw);
+        const auto wro = rd.vec3("wall_roll", s.wall_roll, nw);
+        for (std::size_t k = 0; k < nw; ++k)
+            I.carried.push_back({p.id[std::size_t(wp[k])], -1 - std::int64_t(ww[k]),
+                                 int(s.wall_slot[k]), wsh[k], wro[k]});
+    }
+    const bool with_forces = s.forces_valid != 0;
     if (with_forces) {
         I.fc = rd.vec3("contact_force", s.contact_force, n);
         I.tc = rd.vec3("contact_torque", s.contact_torque, n);
@@ -1146,6 +1231,7 @@ void System::import_state(const SystemState& s) {
     for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].enabled = s.wall_enabled[k] != 0;
     time_ = s.time, steps_ = s.steps, next_id_ = s.next_id;
     checked_dt_ = -1, checked_rmin_ = -1;
+    kept_forces_.clear(), forces_kept_ = false;
     need_rebuild_ = !lists;
     if (lists) index_lists();
     forces_valid_ = with_forces;

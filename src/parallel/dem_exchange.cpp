@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include "bridgelb/core/error.hpp"
@@ -312,6 +313,96 @@ dem::Particles gather_grains(const dem::System& s) {
         g.fixed.push_back(q.fixed), g.ghost.push_back(0), g.coordination.push_back(q.coordination);
     }
     return g;
+}
+
+dem::SystemState gather_state(const dem::System& s) {
+    const auto& P = s.particles();
+    const dem::SystemState local = s.export_state();
+    // Every rank has current forces or none has (they are evaluated together).
+    const bool forces = parallel::min(local.forces_valid ? 1.0 : 0.0) > 0;
+    const auto ids = all_gather(local.next_id);
+    const std::int64_t next_id = *std::max_element(ids.begin(), ids.end());
+    const double growth = parallel::max(local.growth);
+    std::vector<std::byte> grains, springs;
+    Packer g{grains}, h{springs};
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (P.ghost[i]) continue;
+        put_row(g, s.row(i));
+        for (const auto* a : {&local.contact_force, &local.contact_torque})
+            for (int k = 0; k < 3; ++k) g.put(forces ? (*a)[3 * i + std::size_t(k)] : 0.0);
+    }
+    for (const auto& c : s.contact_history()) put_history(h, c);
+    const auto grain_parts = gather_to_root(grains);
+    const auto spring_parts = gather_to_root(springs);
+    dem::SystemState st;
+    if (rank() != 0) return st;
+    st.time = local.time, st.steps = local.steps, st.next_id = next_id;
+    st.skin = local.skin, st.growth = growth;
+    st.lists_valid = 0, st.forces_valid = forces ? 1 : 0;
+    st.wall_enabled = local.wall_enabled;
+    struct Grain {
+        dem::ParticleRow row;
+        Vec3 fc, tc;
+    };
+    std::vector<Grain> all;
+    for (const auto& part : grain_parts) {
+        Unpacker u{part};
+        while (!u.done()) {
+            Grain q;
+            q.row = get_row(u), q.fc = u.vec(), q.tc = u.vec();
+            all.push_back(q);
+        }
+    }
+    std::sort(all.begin(), all.end(),
+              [](const Grain& a, const Grain& b) { return a.row.id < b.row.id; });
+    std::unordered_map<std::int64_t, std::int64_t> index;  // id → position in the state
+    auto put3 = [](std::vector<double>& a, const Vec3& v) { a.insert(a.end(), {v.x(), v.y(), v.z()}); };
+    for (const auto& [q, fc, tc] : all) {
+        index[q.id] = std::int64_t(st.id.size());
+        put3(st.x, q.x), put3(st.v, q.v), put3(st.w, q.w);
+        if (forces) put3(st.contact_force, fc), put3(st.contact_torque, tc);
+        put3(st.external_force, q.fext), put3(st.external_torque, q.text);
+        st.radius.push_back(q.r), st.mass.push_back(q.m), st.radius_programmed.push_back(q.r_prog);
+        st.temperature.push_back(q.temperature), st.t_active.push_back(q.t_active);
+        st.species.push_back(q.species), st.id.push_back(q.id);
+        st.coordination.push_back(q.coordination);
+        st.active.push_back(q.active), st.fixed.push_back(q.fixed);
+    }
+    // The springs: an owned–ghost pair is held by both its ranks, from either side; each pair
+    // is taken once, as seen from its smaller id (the history is antisymmetric), first rank first.
+    std::vector<dem::ContactHistory> hist;
+    for (const auto& part : spring_parts) {
+        Unpacker u{part};
+        while (!u.done()) {
+            dem::ContactHistory c = get_history(u);
+            if (c.b >= 0 && c.b < c.a) std::swap(c.a, c.b), c.shear = -c.shear, c.roll = -c.roll;
+            hist.push_back(c);
+        }
+    }
+    auto key = [](const dem::ContactHistory& c) { return std::tuple(c.a, c.b, c.slot); };
+    std::stable_sort(hist.begin(), hist.end(),
+                     [&](const auto& a, const auto& b) { return key(a) < key(b); });
+    hist.erase(std::unique(hist.begin(), hist.end(),
+                           [&](const auto& a, const auto& b) { return key(a) == key(b); }),
+               hist.end());
+    for (const auto& c : hist) {
+        const auto a = index.find(c.a);
+        if (a == index.end()) continue;
+        if (c.b >= 0) {
+            const auto b = index.find(c.b);
+            if (b == index.end()) continue;
+            st.pair_i.push_back(a->second), st.pair_j.push_back(b->second);
+            put3(st.pair_shear, c.shear), put3(st.pair_roll, c.roll);
+            st.pair_fn.push_back(0.0), st.pair_touch.push_back(1);
+        } else {
+            st.wall_particle.push_back(a->second), st.wall_index.push_back(-1 - c.b);
+            st.wall_slot.push_back(c.slot);
+            put3(st.wall_shear, c.shear), put3(st.wall_roll, c.roll),
+                put3(st.wall_point, Vec3::Zero());
+            st.wall_fn.push_back(0.0), st.wall_touch.push_back(1);
+        }
+    }
+    return st;
 }
 
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s) {

@@ -49,6 +49,24 @@ std::uint64_t populations_digest(const lbm::Thermal& th, const Block& b,
                                  const std::array<int, 3>& G) {
     return digest_of<lbm::d3q7::Q>(th, b, G);
 }
+std::uint64_t grains_digest(const dem::System& s) {
+    const auto& P = s.particles();
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (P.ghost[i]) continue;
+        std::uint64_t h = mix(std::uint64_t(P.id[i]));
+        for (const auto* a : {&P.x, &P.v, &P.w})
+            for (int k = 0; k < 3; ++k) {
+                std::uint64_t bits = 0;
+                const double v = (*a)[i][k];
+                std::memcpy(&bits, &v, sizeof bits);
+                h = mix(h ^ bits);
+            }
+        sum += h;
+    }
+    return sum;
+}
+
 template std::uint64_t populations_digest(const lbm::Fluid<double>&, const Block&,
                                           const std::array<int, 3>&);
 template std::uint64_t populations_digest(const lbm::Fluid<float>&, const Block&,

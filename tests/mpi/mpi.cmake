@@ -113,10 +113,29 @@ add_test(NAME mpi.dem_box
 set_tests_properties(mpi.dem_box PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The dry DEM restarts on any rank count (docs/validation.md, "MPI"): 40 grains of the box above
+# thrown along the floor (sliding and rolling wall contacts, a few pair collisions: springs held
+# across every restart), stopped and restarted 1 -> 2 (2x1x1) -> 4 (2x2x1) -> 1 ranks, 100 steps a
+# stage, end with the grains' digest (x, v, ω of every grain, bit for bit) of one straight
+# 400-step run on one rank. A checkpoint on several ranks holds the grains gathered in id order
+# with their springs and forces; the 2-rank stage run twice writes bitwise the same checkpoint.
+# (Measured: a chain that loses the springs, or re-evaluates the forces on restart, fails.)
+set(dem_throw "dem.inject.enabled=false;dem.output_interval=1e-4;dem.insert.count=40"
+    "dem.insert.region_min=[0.3e-3,0.3e-3,0.0];dem.insert.region_max=[5.7e-3,5.7e-3,1.0e-3]"
+    "dem.insert.velocity=[0.5,0.2,-0.5]")
+string(REPLACE ";" "\\;" dem_throw "${dem_throw}")
+add_test(NAME mpi.restart_dem_box
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml -DNAME=dem_box -DEVERY=100
+                 "-DSTAGES=1;2:2x1x1;4:2x2x1;1" "-DSETS=${dem_throw}"
+                 -DLENGTH_KEY=dem.end_time -DLENGTH_SUFFIX=e-6 -DDIGEST=grains_digest -DAGAIN=1
+                 -DWORKDIR=${MPI_WORK}/restart_dem_box -P ${MPI_DIR}/restart_chain.cmake)
+set_tests_properties(mpi.restart_dem_box PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+
 # What the dry DEM does not decompose, and a rank grid the DEM box cannot hold, are refused.
 set(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml)
 foreach(refusal
-    "dem_checkpoint|2|--set,dem.inject.enabled=false|checkpoint.every_steps': 1000: the dry DEM mode writes no checkpoints on several MPI ranks"
     "dem_injection|2|--set,checkpoint.every_steps=0|dem.inject.enabled'[^\n]*injection [^\n]* is not decomposed over MPI ranks"
     "dem_thin_blocks|8|--set,dem.inject.enabled=false,--set,checkpoint.every_steps=0,--ranks-grid,1x1x8|--ranks-grid 1x1x8: the DEM domain's 6 mm along z cut 8 times gives blocks 0.75 mm wide, less than the contact range")
   string(REPLACE "|" ";" r "${refusal}")

@@ -6,6 +6,7 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -288,6 +289,88 @@ TEST(DemState, ExportImportContinuesBitwise) {
         EXPECT_EQ(sa.steps, sb.steps);
     }
     omp_set_num_threads(saved);
+}
+
+namespace {
+// The touching contacts' springs keyed (smaller id, larger id, slot), sorted: what must survive.
+std::vector<std::tuple<std::int64_t, std::int64_t, int, Vec3, Vec3>> springs(const System& s) {
+    std::vector<std::tuple<std::int64_t, std::int64_t, int, Vec3, Vec3>> o;
+    for (auto h : s.contact_history()) {
+        if (h.b >= 0 && h.b < h.a) std::swap(h.a, h.b), h.shear = -h.shear, h.roll = -h.roll;
+        o.emplace_back(h.a, h.b, h.slot, h.shear, h.roll);
+    }
+    std::sort(o.begin(), o.end(), [](const auto& a, const auto& b) {
+        return std::tie(std::get<0>(a), std::get<1>(a), std::get<2>(a)) <
+               std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b));
+    });
+    return o;
+}
+}  // namespace
+
+// A state without lists (what a run on several ranks checkpoints, parallel::gather_state) holds
+// only the touching contacts; import_state carries their springs by ids to the first list build
+// and keeps the forces, so the next step drifts every grain bitwise as the run that wrote it
+// and turns on every spring from the same value (a spring is the pair's alone: bitwise too).
+TEST(DemState, StateWithoutListsCarriesTheSprings) {
+    const double dt = 1e-6;
+    System first;
+    build_restart_case(first);
+    fill_restart_case(first, 1000);
+    first.advance(300, dt);
+    const SystemState full = first.export_state();
+    SystemState bare = full;
+    bare.lists_valid = 0, bare.x_build.clear(), bare.r_build.clear();
+    bare.pair_i.clear(), bare.pair_j.clear(), bare.pair_shear.clear(), bare.pair_roll.clear();
+    bare.pair_fn.clear(), bare.pair_touch.clear();
+    for (std::size_t k = 0; k < full.pair_i.size(); ++k)
+        if (full.pair_touch[k]) {
+            bare.pair_i.push_back(full.pair_i[k]), bare.pair_j.push_back(full.pair_j[k]);
+            for (int c = 0; c < 3; ++c)
+                bare.pair_shear.push_back(full.pair_shear[3 * k + std::size_t(c)]),
+                    bare.pair_roll.push_back(full.pair_roll[3 * k + std::size_t(c)]);
+            bare.pair_fn.push_back(0), bare.pair_touch.push_back(1);
+        }
+    for (auto* a : {&bare.wall_particle, &bare.wall_index, &bare.wall_slot}) a->clear();
+    for (auto* a : {&bare.wall_shear, &bare.wall_roll, &bare.wall_point, &bare.wall_fn}) a->clear();
+    bare.wall_touch.clear();
+    for (std::size_t k = 0; k < full.wall_particle.size(); ++k)
+        if (full.wall_touch[k]) {
+            bare.wall_particle.push_back(full.wall_particle[k]);
+            bare.wall_index.push_back(full.wall_index[k]), bare.wall_slot.push_back(full.wall_slot[k]);
+            for (int c = 0; c < 3; ++c)
+                bare.wall_shear.push_back(full.wall_shear[3 * k + std::size_t(c)]),
+                    bare.wall_roll.push_back(full.wall_roll[3 * k + std::size_t(c)]),
+                    bare.wall_point.push_back(0);
+            bare.wall_fn.push_back(0), bare.wall_touch.push_back(1);
+        }
+    ASSERT_GT(bare.pair_i.size(), 100u);  // many springs cross the restart
+    ASSERT_GT(bare.wall_particle.size(), 10u);
+
+    System resumed;
+    build_restart_case(resumed);
+    resumed.import_state(bare);
+    // Before any step the springs wait for the list build; exporting keeps them.
+    const SystemState again = resumed.export_state();
+    EXPECT_EQ(again.lists_valid, 0);
+    EXPECT_EQ(again.forces_valid, 1);
+    EXPECT_EQ(again.pair_i.size(), bare.pair_i.size());
+    EXPECT_EQ(again.wall_particle.size(), bare.wall_particle.size());
+
+    const auto before = springs(first);
+    first.advance(1, dt);
+    resumed.advance(1, dt);
+    const Particles &a = first.particles(), &b = resumed.particles();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.x[i], b.x[i]) << "particle " << i;
+    const auto sa = springs(first), sb = springs(resumed);
+    ASSERT_EQ(sa.size(), sb.size());
+    for (std::size_t k = 0; k < sa.size(); ++k) {
+        ASSERT_EQ(std::get<0>(sa[k]), std::get<0>(sb[k])) << k;
+        ASSERT_EQ(std::get<1>(sa[k]), std::get<1>(sb[k])) << k;
+        ASSERT_EQ(std::get<3>(sa[k]), std::get<3>(sb[k])) << "spring " << k;
+        ASSERT_EQ(std::get<4>(sa[k]), std::get<4>(sb[k])) << "rolling spring " << k;
+    }
+    EXPECT_NE(sa, before);  // the springs did turn on during the step
 }
 
 TEST(DemState, ImportRefusesAStateThatDoesNotFit) {

@@ -29,7 +29,10 @@ struct SystemState {
     std::int64_t next_id = 0;     ///< id the next added particle gets
     double skin = 0;              ///< Verlet skin in use (m); 0: not chosen yet
     double growth = 0;            ///< largest radius growth since the last list build (m)
-    std::uint8_t lists_valid = 0; ///< 1: the pair/wall lists below are current
+    /// 1: the pair/wall lists below are current. 0 (a state gathered from several ranks, or
+    /// one taken before the first list build): the pair and wall arrays hold only the touching
+    /// contacts, whose springs the next list build takes by ids; x_build, r_build are empty.
+    std::uint8_t lists_valid = 0;
     std::uint8_t forces_valid = 0;///< 1: contact_force/contact_torque belong to x, v, ω
 
     // ---- particles (n) ----------------------------------------------------------------

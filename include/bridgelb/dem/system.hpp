@@ -31,6 +31,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bridgelb/core/vec3.hpp"
@@ -206,8 +207,15 @@ public:
     /// Every touching contact of an owned grain, keyed by ids (walls: owned grains only).
     std::vector<ContactHistory> contact_history() const;
     /// Springs the next list build takes for the contacts it finds (by ids), besides its own
-    /// touching ones (which come first when both have a contact).
+    /// touching ones (which come first when both have a contact); added to those carried so far.
     void carry_history(std::vector<ContactHistory> h);
+    /// A decomposed run's share of a whole system (a fresh insertion or a restart's imported
+    /// state): keeps the grains for which keep(i) is true (its block's), carries the touching
+    /// contacts of all of them to the next list build by ids, and keeps the kept grains'
+    /// forces of the last evaluation valid through the ranks' first exchange: re-evaluating
+    /// them would turn the tangential springs on by one more step, and a restart would no
+    /// longer continue the run.
+    void keep_share(const std::function<bool(std::size_t)>& keep);
     /// Largest radius (ghosts included; 0 without particles).
     double largest_radius() const;
     /// Verlet skin in use (m); 0 until the first list build chooses it.
@@ -258,6 +266,9 @@ private:
     std::int64_t steps_ = 0;
     std::int64_t next_id_ = 0;
     bool dirty_coeffs_ = true, need_rebuild_ = true, forces_valid_ = false;
+    /// keep_share's forces by id (id, contact force, contact torque), until the next build.
+    std::vector<std::tuple<std::int64_t, Vec3, Vec3>> kept_forces_;
+    bool forces_kept_ = false;
     double checked_dt_ = -1, checked_rmin_ = -1;
     std::size_t builds_ = 0;
     Exchange* exchange_ = nullptr;

@@ -76,6 +76,13 @@ class DemExchange final : public dem::Exchange {
 /// grains are in insertion order, which is id order), total forces included; the other ranks
 /// get none. Collective.
 dem::Particles gather_grains(const dem::System& s);
+/// The whole system's state on rank 0, as one rank exports it (dem/state.hpp): the owned
+/// grains of every rank in id order (one rank's order: insertion order), their contact forces,
+/// and every touching contact's springs once, keyed (smaller id, larger id) and sorted, with
+/// the lists left to the next build (lists_valid = 0). What a checkpoint on several ranks
+/// writes, so that it restarts on any rank count; the other ranks get an empty state.
+/// Collective.
+dem::SystemState gather_state(const dem::System& s);
 /// Every rank's counted contacts (dem::System::contacts) on rank 0; i and j are not meaningful
 /// there (j < 0 still marks a wall, −1 − its index). Collective.
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s);

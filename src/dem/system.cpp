@@ -804,9 +804,9 @@ void System::exchange_and_rebuild() {
     bool all = true;
     for (std::size_t i = 0; i < n && all; ++i) {
         if (p_.ghost[i]) continue;
-        auto it = std::lower_bound(
-            kept_forces_.begin(), kept_forces_.end(), p_.id[i],
-            [](const auto& e, std::int64_t id) { return std::get<0>(e) < id; });
+        auto it =
+            std::lower_bound(kept_forces_.begin(), kept_forces_.end(), p_.id[i],
+                             [](const auto& e, std::int64_t id) { return std::get<0>(e) < id; });
         all = it != kept_forces_.end() && std::get<0>(*it) == p_.id[i];
         if (all) fc[i] = std::get<1>(*it), tc[i] = std::get<2>(*it);
     }
@@ -1209,7 +1209,8 @@ void System::import_state(const SystemState& s) {
         const auto sh = rd.vec3("pair_shear", s.pair_shear, np);
         const auto ro = rd.vec3("pair_roll", s.pair_roll, np);
         for (std::size_t k = 0; k < np; ++k)
-            I.carried.push_back({p.id[std::size_t(pi[k])], p.id[std::size_t(pj[k])], 0, sh[k], ro[k]});
+            I.carried.push_back(
+                {p.id[std::size_t(pi[k])], p.id[std::size_t(pj[k])], 0, sh[k], ro[k]});
         const auto wp = rd.index("wall_particle", s.wall_particle, nw, nn, "particle index");
         const auto ww =
             rd.index("wall_index", s.wall_index, nw, std::int64_t(walls_.size()), "wall index");

@@ -356,7 +356,9 @@ dem::SystemState gather_state(const dem::System& s) {
     std::sort(all.begin(), all.end(),
               [](const Grain& a, const Grain& b) { return a.row.id < b.row.id; });
     std::unordered_map<std::int64_t, std::int64_t> index;  // id → position in the state
-    auto put3 = [](std::vector<double>& a, const Vec3& v) { a.insert(a.end(), {v.x(), v.y(), v.z()}); };
+    auto put3 = [](std::vector<double>& a, const Vec3& v) {
+        a.insert(a.end(), {v.x(), v.y(), v.z()});
+    };
     for (const auto& [q, fc, tc] : all) {
         index[q.id] = std::int64_t(st.id.size());
         put3(st.x, q.x), put3(st.v, q.v), put3(st.w, q.w);

@@ -336,7 +336,8 @@ TEST(DemState, StateWithoutListsCarriesTheSprings) {
     for (std::size_t k = 0; k < full.wall_particle.size(); ++k)
         if (full.wall_touch[k]) {
             bare.wall_particle.push_back(full.wall_particle[k]);
-            bare.wall_index.push_back(full.wall_index[k]), bare.wall_slot.push_back(full.wall_slot[k]);
+            bare.wall_index.push_back(full.wall_index[k]),
+                bare.wall_slot.push_back(full.wall_slot[k]);
             for (int c = 0; c < 3; ++c)
                 bare.wall_shear.push_back(full.wall_shear[3 * k + std::size_t(c)]),
                     bare.wall_roll.push_back(full.wall_roll[3 * k + std::size_t(c)]),

@@ -1,9 +1,9 @@
 #pragma once
-// An order-free digest of a fluid's state (and of the grains, grains_digest): Σ over fluid cells and directions of a 64-bit mix
-// of (global cell index, direction, the bits of f*_q), modulo 2⁶⁴. Each rank sums its block;
-// the ranks' sums add up (parallel::sum_wrapping) to the digest one rank computes for the
-// whole lattice, whatever the decomposition, so equal digests say that the populations of two
-// runs are equal bit for bit (up to a 2⁻⁶⁴ chance), without gathering them.
+// An order-free digest of a fluid's state (and of the grains, grains_digest): Σ over fluid cells
+// and directions of a 64-bit mix of (global cell index, direction, the bits of f*_q), modulo 2⁶⁴.
+// Each rank sums its block; the ranks' sums add up (parallel::sum_wrapping) to the digest one rank
+// computes for the whole lattice, whatever the decomposition, so equal digests say that the
+// populations of two runs are equal bit for bit (up to a 2⁻⁶⁴ chance), without gathering them.
 #include <array>
 #include <cstdint>
 

@@ -235,12 +235,50 @@ std::vector<std::vector<std::int32_t>> all_to_all(
 #endif
 }
 
-std::vector<std::vector<std::byte>> all_to_all(const std::vector<std::vector<std::byte>>& send,
-                                               std::span<const std::size_t> recv_sizes) {
+std::vector<std::vector<std::byte>> exchange_with(std::span<const int> peers,
+                                                  const std::vector<std::vector<std::byte>>& send,
+                                                  std::span<const std::size_t> recv_sizes) {
+    const std::size_t n = peers.size();
+    if (send.size() != n || (!recv_sizes.empty() && recv_sizes.size() != n))
+        throw RunError(fmt::format("exchange_with: {} peers, {} lists to send, {} sizes", n,
+                                   send.size(), recv_sizes.size()));
+    std::vector<std::vector<std::byte>> in(n);
+    if (n == 0) return in;
 #if BRIDGELB_HAVE_MPI
-    return exchange_lists(send, recv_sizes, MPI_BYTE);
+    constexpr int kCountTag = 1801, kDataTag = 1802;  // apart from the fluid halo's
+    for (const auto& b : send)
+        if (b.size() > std::size_t(std::numeric_limits<int>::max()))
+            throw RunError("exchange_with: a list exceeds MPI's int count; use more ranks");
+    std::vector<MPI_Request> req;
+    req.reserve(2 * n);
+    std::vector<std::uint64_t> count(n);
+    if (recv_sizes.empty()) {
+        std::vector<std::uint64_t> mine(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            mine[k] = send[k].size();
+            MPI_Irecv(&count[k], 1, MPI_UINT64_T, peers[k], kCountTag, MPI_COMM_WORLD,
+                      &req.emplace_back());
+        }
+        for (std::size_t k = 0; k < n; ++k)
+            MPI_Isend(&mine[k], 1, MPI_UINT64_T, peers[k], kCountTag, MPI_COMM_WORLD,
+                      &req.emplace_back());
+        MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+        req.clear();
+    } else {
+        for (std::size_t k = 0; k < n; ++k) count[k] = recv_sizes[k];
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        in[k].resize(count[k]);
+        MPI_Irecv(in[k].data(), int(count[k]), MPI_BYTE, peers[k], kDataTag, MPI_COMM_WORLD,
+                  &req.emplace_back());
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        MPI_Isend(send[k].data(), int(send[k].size()), MPI_BYTE, peers[k], kDataTag, MPI_COMM_WORLD,
+                  &req.emplace_back());
+    MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    return in;
 #else
-    return exchange_lists(send, recv_sizes);
+    throw RunError("exchange_with: messages between ranks in a build without MPI");
 #endif
 }
 

@@ -146,6 +146,30 @@ double DemBlocks::distance(int rank, const Vec3& x) const {
     return std::sqrt(d2);
 }
 
+std::vector<int> DemBlocks::neighbours(int rank, double range) const {
+    // A block's extent along each axis, its outer faces at infinity as in distance().
+    auto extent = [&](int r, int k) {
+        const std::array<int, 3> c{r % grid_[0], (r / grid_[0]) % grid_[1],
+                                   r / (grid_[0] * grid_[1])};
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        return std::pair{c[k] == 0 ? -inf : lo_[k] + c[k] * width_[k],
+                         c[k] == grid_[k] - 1 ? inf : lo_[k] + (c[k] + 1) * width_[k]};
+    };
+    std::vector<int> out;
+    for (int r = 0; r < ranks(); ++r) {
+        if (r == rank) continue;
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) {
+            const auto [a0, a1] = extent(rank, k);
+            const auto [b0, b1] = extent(r, k);
+            const double gap = std::max({0.0, b0 - a1, a0 - b1});
+            d2 += gap * gap;
+        }
+        if (std::sqrt(d2) < range) out.push_back(r);
+    }
+    return out;
+}
+
 std::string DemBlocks::describe() const {
     return fmt::format("{}×{}×{}, blocks {:.4g} × {:.4g} × {:.4g} mm", grid_[0], grid_[1], grid_[2],
                        1e3 * width_.x(), 1e3 * width_.y(), 1e3 * width_.z());
@@ -157,8 +181,6 @@ DemExchange::DemExchange(DemBlocks blocks) : blocks_(blocks), rank_(rank()) {
     if (blocks_.ranks() != size())
         throw InputError(
             fmt::format("the DEM blocks are {} for {} ranks", blocks_.ranks(), size()));
-    const auto n = std::size_t(size());
-    send_.assign(n, {}), ghost_begin_.assign(n, 0), ghost_count_.assign(n, 0);
 }
 
 bool DemExchange::any(bool local) {
@@ -176,68 +198,82 @@ void DemExchange::max(std::span<double> values) {
 
 void DemExchange::migrate(dem::System& s) {
     const auto t0 = std::chrono::steady_clock::now();
-    const int nr = size();
     const auto& P = s.particles();
-    // The contact range is taken anew at each build (grains may have grown).
+    // The contact range is taken anew at each build (grains may have grown), and with it the
+    // neighbour blocks (the same relation on every rank: block distances are symmetric).
     const double range = 2 * parallel::max(s.largest_radius()) + s.skin();
+    peers_ = blocks_.neighbours(rank_, range);
+    const std::size_t np = peers_.size();
+    auto peer_of = [&](int r) {
+        const auto it = std::lower_bound(peers_.begin(), peers_.end(), r);
+        return it != peers_.end() && *it == r ? std::size_t(it - peers_.begin()) : np;
+    };
     std::vector<dem::ContactHistory> hist = s.contact_history();
-    // 1. Owned grains whose centre left the block go to the block's rank, with their history.
-    std::unordered_map<std::int64_t, int> leaving;  // id → new owner
-    std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(nr));
-    std::vector<std::vector<int>> rows_to(static_cast<std::size_t>(nr));
+    // 1. Owned grains whose centre left the block go to the block's rank, with their history
+    //    (a grain moves less than the skin between builds: into a neighbour block).
+    std::unordered_map<std::int64_t, std::size_t> leaving;  // id → peer index of its new owner
+    std::vector<std::vector<int>> rows_to(np);
     for (std::size_t i = 0; i < P.size(); ++i) {
         if (P.ghost[i]) continue;
         const int o = blocks_.owner(P.x[i]);
-        if (o != rank_) leaving[P.id[i]] = o, rows_to[std::size_t(o)].push_back(int(i));
+        if (o == rank_) continue;
+        const std::size_t k = peer_of(o);
+        if (k == np)
+            throw RunError(fmt::format(
+                "DEM migration: grain {} at ({:.6g}, {:.6g}, {:.6g}) m moved from rank {}'s block "
+                "to rank {}'s, which is not a neighbour (it moved more than the contact range "
+                "{:.4g} mm since the last list build)",
+                P.id[i], P.x[i].x(), P.x[i].y(), P.x[i].z(), rank_, o, 1e3 * range));
+        leaving[P.id[i]] = k, rows_to[k].push_back(int(i));
     }
-    std::vector<std::vector<const dem::ContactHistory*>> hist_to(static_cast<std::size_t>(nr));
+    std::vector<std::vector<const dem::ContactHistory*>> hist_to(np);
     for (const auto& h : hist) {
         auto a = leaving.find(h.a);
-        if (a != leaving.end()) hist_to[std::size_t(a->second)].push_back(&h);
+        if (a != leaving.end()) hist_to[a->second].push_back(&h);
         if (h.b >= 0)
             if (auto b = leaving.find(h.b);
                 b != leaving.end() && (a == leaving.end() || a->second != b->second))
-                hist_to[std::size_t(b->second)].push_back(&h);
+                hist_to[b->second].push_back(&h);
     }
-    for (int r = 0; r < nr; ++r) {
-        Packer p{out[std::size_t(r)]};
-        p.put(std::int64_t(rows_to[std::size_t(r)].size()));
-        for (int i : rows_to[std::size_t(r)]) put_row(p, s.row(std::size_t(i)));
-        p.put(std::int64_t(hist_to[std::size_t(r)].size()));
-        for (auto* h : hist_to[std::size_t(r)]) put_history(p, *h);
-        if (r != rank_) stats_.migrate_bytes += out[std::size_t(r)].size();
+    std::vector<std::vector<std::byte>> out(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        Packer p{out[k]};
+        p.put(std::int64_t(rows_to[k].size()));
+        for (int i : rows_to[k]) put_row(p, s.row(std::size_t(i)));
+        p.put(std::int64_t(hist_to[k].size()));
+        for (auto* h : hist_to[k]) put_history(p, *h);
+        stats_.migrate_bytes += out[k].size();
     }
     stats_.moved += std::int64_t(leaving.size());
     s.remove_particles([&](std::size_t i) { return P.ghost[i] || leaving.count(P.id[i]) > 0; });
     // 2. The grains that came here, in rank order.
-    const auto in = all_to_all(out);
-    for (int r = 0; r < nr; ++r) {
-        if (r == rank_) continue;
-        Unpacker u{in[std::size_t(r)]};
+    const auto in = exchange_with(peers_, out);
+    for (std::size_t k = 0; k < np; ++k) {
+        Unpacker u{in[k]};
         const auto rows = u.get<std::int64_t>();
-        for (std::int64_t k = 0; k < rows; ++k) s.add_row(get_row(u), false);
+        for (std::int64_t q = 0; q < rows; ++q) s.add_row(get_row(u), false);
         const auto nh = u.get<std::int64_t>();
-        for (std::int64_t k = 0; k < nh; ++k) hist.push_back(get_history(u));
+        for (std::int64_t q = 0; q < nh; ++q) hist.push_back(get_history(u));
     }
-    // 3. Ghosts: a copy of every owned grain within the contact range of another block.
+    // 3. Ghosts: a copy of every owned grain within the contact range of a neighbour block.
     const std::size_t owned = P.size();
-    for (auto& l : send_) l.clear();
-    std::vector<std::vector<std::byte>> gout(static_cast<std::size_t>(nr));
+    send_.assign(np, {});
+    std::vector<std::vector<std::byte>> gout(np);
     for (std::size_t i = 0; i < owned; ++i)
-        for (int r = 0; r < nr; ++r)
-            if (r != rank_ && blocks_.distance(r, P.x[i]) < range)
-                send_[std::size_t(r)].push_back(int(i));
-    for (int r = 0; r < nr; ++r) {
-        Packer p{gout[std::size_t(r)]};
-        for (int i : send_[std::size_t(r)]) put_row(p, s.row(std::size_t(i)));
-        stats_.migrate_bytes += gout[std::size_t(r)].size();
+        for (std::size_t k = 0; k < np; ++k)
+            if (blocks_.distance(peers_[k], P.x[i]) < range) send_[k].push_back(int(i));
+    for (std::size_t k = 0; k < np; ++k) {
+        Packer p{gout[k]};
+        for (int i : send_[k]) put_row(p, s.row(std::size_t(i)));
+        stats_.migrate_bytes += gout[k].size();
     }
-    const auto gin = all_to_all(gout);
-    for (int r = 0; r < nr; ++r) {
-        ghost_begin_[std::size_t(r)] = P.size();
-        Unpacker u{gin[std::size_t(r)]};
+    const auto gin = exchange_with(peers_, gout);
+    ghost_begin_.assign(np, 0), ghost_count_.assign(np, 0);
+    for (std::size_t k = 0; k < np; ++k) {
+        ghost_begin_[k] = P.size();
+        Unpacker u{gin[k]};
         while (!u.done()) s.add_row(get_row(u), true);
-        ghost_count_[std::size_t(r)] = P.size() - ghost_begin_[std::size_t(r)];
+        ghost_count_[k] = P.size() - ghost_begin_[k];
     }
     stats_.ghosts = std::int64_t(P.size() - owned);
     // 4. The next list build takes the springs of its contacts from here (by ids).
@@ -248,29 +284,26 @@ void DemExchange::migrate(dem::System& s) {
 
 void DemExchange::refresh(dem::System& s) {
     const auto t0 = std::chrono::steady_clock::now();
-    const int nr = size();
+    const std::size_t np = peers_.size();
     auto& P = s.particles();
-    std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(nr));
-    for (int r = 0; r < nr; ++r) {
-        auto& b = out[std::size_t(r)];
-        b.reserve(send_[std::size_t(r)].size() * 9 * sizeof(double));
+    constexpr std::size_t kGhostBytes = 9 * sizeof(double);  // x, v, ω
+    std::vector<std::vector<std::byte>> out(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        auto& b = out[k];
+        b.reserve(send_[k].size() * kGhostBytes);
         Packer p{b};
-        for (int i : send_[std::size_t(r)])
+        for (int i : send_[k])
             p.put(P.x[std::size_t(i)]), p.put(P.v[std::size_t(i)]), p.put(P.w[std::size_t(i)]);
         stats_.ghost_bytes += b.size();
     }
-    // The ghosts' count per rank is known since the migration: no count exchange.
-    std::vector<std::size_t> sizes(ghost_count_.size());
-    for (std::size_t r = 0; r < sizes.size(); ++r) sizes[r] = ghost_count_[r] * 9 * sizeof(double);
-    const auto in = all_to_all(out, sizes);
-    for (int r = 0; r < nr; ++r) {
-        const auto& b = in[std::size_t(r)];
-        if (b.size() != ghost_count_[std::size_t(r)] * 9 * sizeof(double))
-            throw RunError(fmt::format("DEM ghost refresh: rank {} sent {} bytes for {} ghosts", r,
-                                       b.size(), ghost_count_[std::size_t(r)]));
-        Unpacker u{b};
-        for (std::size_t k = 0; k < ghost_count_[std::size_t(r)]; ++k) {
-            const std::size_t i = ghost_begin_[std::size_t(r)] + k;
+    // The ghosts' count per neighbour is known since the migration: no count message.
+    std::vector<std::size_t> sizes(np);
+    for (std::size_t k = 0; k < np; ++k) sizes[k] = ghost_count_[k] * kGhostBytes;
+    const auto in = exchange_with(peers_, out, sizes);
+    for (std::size_t k = 0; k < np; ++k) {
+        Unpacker u{in[k]};
+        for (std::size_t q = 0; q < ghost_count_[k]; ++q) {
+            const std::size_t i = ghost_begin_[k] + q;
             P.x[i] = u.vec(), P.v[i] = u.vec(), P.w[i] = u.vec();
         }
     }

@@ -3,6 +3,8 @@
 // contact history kept by ids through renumbering, and the blocks of parallel::DemBlocks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/system.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
@@ -113,4 +115,29 @@ TEST(DemBlocks, SplitOwnerDistanceAndThinBlocksRefused) {
                  InputError);  // 7 blocks along one axis: 0.86 mm
     EXPECT_THROW(DemBlocks::split(Vec3(0, 0, 0), Vec3(6e-3, 6e-3, 6e-3), 4, {1, 1, 2}, 0.1e-3),
                  InputError);  // the grid's product is not the rank count
+}
+
+// The ranks a block's ghosts and migrants go to: the blocks within the contact range of it, so
+// the 26 around it at most while blocks are a range wide, fewer at the box's faces, and more
+// when grains have grown past the width the split checked.
+TEST(DemBlocks, NeighboursAreTheBlocksWithinTheContactRange) {
+    using parallel::DemBlocks;
+    // 3×3×3 blocks of 3 mm: the centre block touches all 26 others, a corner block 7.
+    const auto d = DemBlocks::split(Vec3(0, 0, 0), Vec3(9e-3, 9e-3, 9e-3), 27, {3, 3, 3}, 1e-3);
+    std::vector<int> all;
+    for (int r = 0; r < 27; ++r)
+        if (r != 13) all.push_back(r);
+    EXPECT_EQ(d.neighbours(13, 1e-3), all);
+    EXPECT_EQ(d.neighbours(0, 1e-3), (std::vector<int>{1, 3, 4, 9, 10, 12, 13}));
+    // 4 slabs of 2.5 mm along x: with a range of 3 mm the next slab but one comes within it.
+    const auto s = DemBlocks::split(Vec3(0, 0, 0), Vec3(10e-3, 4e-3, 4e-3), 4, {4, 1, 1}, 1e-3);
+    EXPECT_EQ(s.neighbours(0, 1e-3), (std::vector<int>{1}));
+    EXPECT_EQ(s.neighbours(1, 1e-3), (std::vector<int>{0, 2}));
+    EXPECT_EQ(s.neighbours(0, 3e-3), (std::vector<int>{1, 2}));
+    // The relation is symmetric: r lists q exactly when q lists r.
+    for (int r = 0; r < 27; ++r)
+        for (int q : d.neighbours(r, 1e-3)) {
+            const auto back = d.neighbours(q, 1e-3);
+            EXPECT_TRUE(std::find(back.begin(), back.end(), r) != back.end()) << r << " " << q;
+        }
 }

@@ -51,10 +51,14 @@ std::vector<std::vector<std::byte>> gather_to_root(std::span<const std::byte> mi
 /// r; returns what each rank sent here, by rank.
 std::vector<std::vector<std::int32_t>> all_to_all(
     const std::vector<std::vector<std::int32_t>>& send);
-/// The same for byte lists (each rank's packed grains, parallel/dem_exchange.hpp). recv_sizes:
-/// the bytes each rank sends here, when known (a repeated pattern: no count exchange).
-std::vector<std::vector<std::byte>> all_to_all(const std::vector<std::vector<std::byte>>& send,
-                                               std::span<const std::size_t> recv_sizes = {});
+/// Byte lists exchanged with a few ranks only, point to point (MPI_Isend/MPI_Irecv; each
+/// rank's packed grains to its neighbour blocks, parallel/dem_exchange.hpp): send[k] goes to
+/// peers[k], and the k-th list returned is what peers[k] sent here. The relation must be
+/// symmetric (r lists s exactly when s lists r). recv_sizes[k]: the bytes peers[k] sends, when
+/// known (a repeated pattern: no count message); empty: exchanged first.
+std::vector<std::vector<std::byte>> exchange_with(std::span<const int> peers,
+                                                  const std::vector<std::vector<std::byte>>& send,
+                                                  std::span<const std::size_t> recv_sizes = {});
 /// Minimum and maximum over the ranks (exact: the same value on every rank).
 double min(double v);
 double max(double v);

@@ -6,8 +6,9 @@
 // of another block. The exchange is the owner-computes scheme of LAMMPS/LIGGGHTS (Plimpton
 // 1995, J. Comput. Phys. 117:1; Kloss et al. 2012): at each list build grains migrate to their
 // new owners with their contact history and the ghosts are laid out anew; between builds the
-// ghosts' x, v, ω are refreshed after every drift (forward communication). An owned–ghost pair
-// is evaluated on both ranks, each keeping the force on its own grain, so no force is sent
+// ghosts' x, v, ω are refreshed after every drift (forward communication), each message going
+// to a neighbour block only (point to point; the blocks within the contact range). An owned–ghost
+// pair is evaluated on both ranks, each keeping the force on its own grain, so no force is sent
 // back. dem::System sees this only through dem::Exchange; MPI stays in parallel/.
 #include <array>
 #include <cstdint>
@@ -33,6 +34,10 @@ class DemBlocks {
     int owner(const Vec3& x) const;
     /// Distance from x to the rank's block (0 inside).
     double distance(int rank, const Vec3& x) const;
+    /// The other ranks whose blocks come within `range` of this rank's block, ascending: those
+    /// its grains' ghosts and migrants go to (the ≤ 26 blocks around it while blocks are at
+    /// least a range wide; the DEM box has no periodic faces, so none wrap round).
+    std::vector<int> neighbours(int rank, double range) const;
     /// "2×1×1, blocks 15 × 12 × 14 mm".
     std::string describe() const;
 
@@ -66,9 +71,10 @@ class DemExchange final : public dem::Exchange {
   private:
     DemBlocks blocks_;
     int rank_ = 0;
-    std::vector<std::vector<int>> send_;    ///< per rank: owned grains it holds copies of
-    std::vector<std::size_t> ghost_begin_;  ///< per rank: index of its first ghost here
-    std::vector<std::size_t> ghost_count_;  ///< per rank: its ghosts here
+    std::vector<int> peers_;                ///< neighbours at the last migration (ascending)
+    std::vector<std::vector<int>> send_;    ///< per peer: owned grains it holds copies of
+    std::vector<std::size_t> ghost_begin_;  ///< per peer: index of its first ghost here
+    std::vector<std::size_t> ghost_count_;  ///< per peer: its ghosts here
     DemExchangeStats stats_;
 };
 

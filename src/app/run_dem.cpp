@@ -36,15 +36,6 @@ void describe(const dem::CaseSetup& s) {
 }
 }  // namespace
 
-// What a run on several ranks does not decompose yet is refused, naming the key.
-void refuse_on_ranks(const config::Case& c, const dem::CaseSetup& setup) {
-    if (!setup.injectors.empty())
-        c.fail("dem.inject.enabled",
-               "injection ([dem.inject], [[dem.inject.inlet]]) is not decomposed over MPI ranks "
-               "(a new grain's placement tests the grains near the inlet, which may live on "
-               "another rank): run on one rank, or insert the grains with [dem.insert]");
-}
-
 // Reductions of the ranks' diagnostics (rank order, deterministic).
 dem::EnergyRow reduced(const dem::EnergyRow& r) {
     if (parallel::size() == 1) return r;
@@ -73,7 +64,6 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
     auto setup = dem::setup_from_case(c);
     if (root) describe(setup);
     dem::System& s = *setup.system;
-    if (nranks > 1) refuse_on_ranks(c, setup);
     const std::string name = c.str("simulation.name");
     const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
     // Restart: particles, contact history, injector and the output counters from the checkpoint

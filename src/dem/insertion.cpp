@@ -238,52 +238,119 @@ std::size_t Injector::step(System& sys) {
     // Fresh particles enter a slab just inside the inlet, as deep as the stream moved (at
     // least one largest diameter).
     const double depth = std::max(r_.speed * dt, dmax);
-    auto& P = sys.particles();
+    // The grains already near the inlet: this rank's own on several ranks (ghosts are their
+    // owners' to test).
+    const auto& P = sys.particles();
+    Exchange* ex = sys.exchange();
     std::vector<int> near;
     for (std::size_t i = 0; i < P.size(); ++i) {
+        if (ex && P.ghost[i]) continue;
         const double s = (P.x[i] - r_.centre).dot(n);
         if (s < depth + dmax + P.r[i] && s > -dmax) near.push_back(int(i));
     }
-    std::size_t added = 0;
-    for (;;) {
-        if (pending_d_ <= 0) {
-            // The split books the grain when it is drawn: it enters once the stream has carried
-            // its volume, so the injected volume lags the booked one by at most this grain.
-            const std::size_t q = split_.next(r_.mix);
-            // The uniform draw that picked the species by number before the split: still taken,
-            // so that a one-species stream is bitwise the one of earlier versions.
-            (void)uni(rng_);
-            pending_s_ = r_.mix[q].species, pending_d_ = r_.mix[q].psd.sample(rng_);
-            split_.add(q, M_PI / 6 * pending_d_ * pending_d_ * pending_d_);
+    auto hits_near = [&](const Vec3& x, double r) {
+        for (int q : near) {
+            const double c = r + P.r[q];
+            if ((P.x[q] - x).squaredNorm() < c * c) return true;
         }
-        const double vol = M_PI / 6 * pending_d_ * pending_d_ * pending_d_;
-        if (debt_ < vol) break;
-        const double r = pending_d_ / 2;
-        bool ok = false;
+        return false;
+    };
+    struct Placed {
         Vec3 x;
-        for (int a = 0; a < 200 && !ok; ++a) {
-            double a1, a2;
-            if (r_.radius > 0) {
-                const double rr = (r_.radius - r) * std::sqrt(uni(rng_)), ph = 2 * M_PI * uni(rng_);
-                a1 = rr * std::cos(ph), a2 = rr * std::sin(ph);
-            } else {
-                a1 = (2 * uni(rng_) - 1) * (r_.half_u - r), a2 = (2 * uni(rng_) - 1) * (r_.half_v - r);
+        double r;
+        int species;
+    };
+    // The draws of one step: each grain's tries until one is clear of the walls, of the grains
+    // placed before it and of the grains already there (`blocked(k, x, r)`: the k-th try that
+    // came that far overlaps one of those), as one rank draws them.
+    auto draw = [&](const auto& blocked, std::vector<Placed>& placed) {
+        std::size_t k = 0;
+        for (;;) {
+            if (pending_d_ <= 0) {
+                // The split books the grain when it is drawn: it enters once the stream has
+                // carried its volume, so the injected volume lags the booked one by at most
+                // this grain.
+                const std::size_t q = split_.next(r_.mix);
+                // The uniform draw that picked the species by number before the split: still
+                // taken, so that a one-species stream is bitwise the one of earlier versions.
+                (void)uni(rng_);
+                pending_s_ = r_.mix[q].species, pending_d_ = r_.mix[q].psd.sample(rng_);
+                split_.add(q, M_PI / 6 * pending_d_ * pending_d_ * pending_d_);
             }
-            x = r_.centre + a1 * u + a2 * v + (r + uni(rng_) * std::max(depth - 2 * r, 0.0)) * n;
-            if (!clear_of_walls(sys, x, r)) continue;
-            ok = true;
-            for (int q : near) {
-                const double c = r + P.r[q];
-                if ((P.x[q] - x).squaredNorm() < c * c) {
-                    ok = false;
-                    break;
+            const double vol = M_PI / 6 * pending_d_ * pending_d_ * pending_d_;
+            if (debt_ < vol) break;
+            const double r = pending_d_ / 2;
+            bool ok = false;
+            Vec3 x;
+            for (int a = 0; a < 200 && !ok; ++a) {
+                double a1, a2;
+                if (r_.radius > 0) {
+                    const double rr = (r_.radius - r) * std::sqrt(uni(rng_)), ph = 2 * M_PI * uni(rng_);
+                    a1 = rr * std::cos(ph), a2 = rr * std::sin(ph);
+                } else {
+                    a1 = (2 * uni(rng_) - 1) * (r_.half_u - r), a2 = (2 * uni(rng_) - 1) * (r_.half_v - r);
                 }
+                x = r_.centre + a1 * u + a2 * v + (r + uni(rng_) * std::max(depth - 2 * r, 0.0)) * n;
+                if (!clear_of_walls(sys, x, r)) continue;
+                ok = true;
+                for (const auto& p : placed) {
+                    const double c = r + p.r;
+                    if ((p.x - x).squaredNorm() < c * c) {
+                        ok = false;
+                        break;
+                    }
+                }
+                if (ok) ok = !blocked(k++, x, r);
             }
+            if (!ok) break;  // the inlet is crowded: keep the debt for the next call
+            placed.push_back({x, r, pending_s_});
+            debt_ -= vol;
+            pending_d_ = 0;
         }
-        if (!ok) break;  // the inlet is crowded: keep the debt for the next call
-        near.push_back(int(sys.add_particle(x, r, pending_s_, r_.speed * n)));
-        debt_ -= vol;
-        pending_d_ = 0;
+    };
+    std::vector<Placed> placed;
+    if (!ex) {
+        draw([&](std::size_t, const Vec3& x, double r) { return hits_near(x, r); }, placed);
+    } else {
+        // Several ranks: every rank draws the same tries; whether a try overlaps a grain already
+        // there is asked of all ranks at once (each tests its own grains; one or-reduction of a
+        // flag per try), and the draws are repeated from the step's start with the verdicts
+        // known so far until no try's verdict is missing: the first try another rank's grain
+        // blocks changes the draws after it, so each round settles at least one more try.
+        const auto rng0 = rng_;
+        const auto split0 = split_;
+        const double debt0 = debt_, pending_d0 = pending_d_;
+        const int pending_s0 = pending_s_;
+        std::vector<std::uint8_t> verdict;  // per try: 0 clear, 1 blocked (known so far)
+        for (;;) {
+            std::vector<std::pair<Vec3, double>> asked;  // tries past the known verdicts
+            placed.clear();
+            draw(
+                [&](std::size_t k, const Vec3& x, double r) {
+                    if (k < verdict.size()) return verdict[k] != 0;
+                    asked.emplace_back(x, r);
+                    return false;
+                },
+                placed);
+            std::vector<std::uint8_t> flags(asked.size());
+            for (std::size_t k = 0; k < asked.size(); ++k)
+                flags[k] = hits_near(asked[k].first, asked[k].second) ? 1 : 0;
+            ex->any_each(flags);  // every rank drew the same tries: the same length
+            const auto first = std::find(flags.begin(), flags.end(), std::uint8_t(1));
+            if (first == flags.end()) break;  // every try's verdict was as assumed
+            verdict.insert(verdict.end(), flags.begin(), first + 1);
+            rng_ = rng0, split_ = split0, debt_ = debt0, pending_d_ = pending_d0,
+            pending_s_ = pending_s0;
+        }
+    }
+    // The grains in the order drawn (the ids one rank gives them); on several ranks the rank
+    // whose block holds a grain's centre adds it.
+    std::size_t added = 0;
+    for (const auto& p : placed) {
+        if (!ex || ex->owns(p.x))
+            sys.add_particle(p.x, p.r, p.species, r_.speed * n);
+        else
+            sys.skip_id();
         ++added;
     }
     injected_ += added;

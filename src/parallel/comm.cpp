@@ -282,6 +282,19 @@ std::vector<std::vector<std::byte>> exchange_with(std::span<const int> peers,
 #endif
 }
 
+void or_each(std::span<std::uint8_t> bits) {
+#if BRIDGELB_HAVE_MPI
+    if (g_mpi && size() > 1 && !bits.empty()) {
+        if (bits.size() > std::size_t(std::numeric_limits<int>::max()))
+            throw RunError("or_each: the list exceeds MPI's int count");
+        MPI_Allreduce(MPI_IN_PLACE, bits.data(), int(bits.size()), MPI_UINT8_T, MPI_BOR,
+                      MPI_COMM_WORLD);
+    }
+#else
+    (void)bits;
+#endif
+}
+
 double min(double v) {
     double m = v;
     for (double x : all_gather(v)) m = std::min(m, x);

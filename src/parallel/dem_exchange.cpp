@@ -196,6 +196,10 @@ void DemExchange::max(std::span<double> values) {
             values[k] = std::max(values[k], all[r * values.size() + k]);
 }
 
+void DemExchange::any_each(std::span<std::uint8_t> flags) {
+    or_each(flags);
+}
+
 void DemExchange::migrate(dem::System& s) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto& P = s.particles();

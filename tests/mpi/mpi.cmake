@@ -133,10 +133,37 @@ add_test(NAME mpi.restart_dem_box
 set_tests_properties(mpi.restart_dem_box PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 
-# What the dry DEM does not decompose, and a rank grid the DEM box cannot hold, are refused.
+# Injection on several ranks (docs/validation.md, "MPI"): a pour of 1529 grains through an inlet
+# that straddles the cuts (tests/mpi/dem_pour_inject.toml, 30 000 steps) on 2 (2x1x1) and 4
+# (2x2x1) ranks. Every rank draws the same tries; whether one is blocked by a grain already
+# there is or-reduced over the ranks. Gates: the grain count of every frame bitwise one rank's
+# (the same accept/reject decisions throughout); positions within 1e-12 m through 22 ms
+# (measured: bitwise through 21 ms, the falling stream; 4.5e-16 m at 22 ms as the pile's first
+# contacts sum in another order, then the pile's dynamics amplifies that: 3e-7 m at 23 ms, a
+# grain's size by 30 ms); the 2-rank run twice bitwise.
+add_test(NAME mpi.dem_pour_inject
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${MPI_DIR}/dem_pour_inject.toml -DNAME=dem_pour_inject -DCONFIGS=2:2x1x1,4:2x2x1
+                 -DMAX_DX=1e-12 -DUNTIL=0.022 -DTOOLS=${CMAKE_SOURCE_DIR}/tools
+                 -DWORKDIR=${MPI_WORK}/dem_pour_inject -P ${MPI_DIR}/dem_ranks.cmake)
+set_tests_properties(mpi.dem_pour_inject PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# The pour restarted 1 -> 2 (2x1x1) -> 4 (2x2x1) -> 1 ranks, 5000 steps a stage (the falling
+# stream, before the pile): the injector's random stream and bookkeeping cross every restart, and
+# the chain ends with the grains' digest of one straight 20 000-step run on one rank.
+add_test(NAME mpi.restart_dem_pour_inject
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${MPI_DIR}/dem_pour_inject.toml -DNAME=dem_pour_inject -DEVERY=5000
+                 "-DSTAGES=1;2:2x1x1;4:2x2x1;1" -DSETS=dem.output_interval=5e-3
+                 -DLENGTH_KEY=dem.end_time -DLENGTH_SUFFIX=e-6 -DDIGEST=grains_digest -DAGAIN=1
+                 -DWORKDIR=${MPI_WORK}/restart_dem_pour_inject -P ${MPI_DIR}/restart_chain.cmake)
+set_tests_properties(mpi.restart_dem_pour_inject PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# A rank grid the DEM box cannot hold is refused.
 set(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml)
 foreach(refusal
-    "dem_injection|2|--set,checkpoint.every_steps=0|dem.inject.enabled'[^\n]*injection [^\n]* is not decomposed over MPI ranks"
     "dem_thin_blocks|8|--set,dem.inject.enabled=false,--set,checkpoint.every_steps=0,--ranks-grid,1x1x8|--ranks-grid 1x1x8: the DEM domain's 6 mm along z cut 8 times gives blocks 0.75 mm wide, less than the contact range")
   string(REPLACE "|" ";" r "${refusal}")
   list(GET r 0 what)

@@ -116,6 +116,10 @@ class Exchange {
     virtual double min(double local) = 0;  ///< minimum over the ranks
     /// Element-wise maximum over the ranks, in place (one collective for several values).
     virtual void max(std::span<double> values) = 0;
+    /// Element-wise logical or over the ranks, in place (flags 0/1; one collective).
+    virtual void any_each(std::span<std::uint8_t> flags) = 0;
+    /// This rank's block holds x (a new grain there is this rank's).
+    virtual bool owns(const Vec3& x) const = 0;
     /// Before a list build: grains to the ranks holding their centres (their history with
     /// them, carry_history), ghosts laid out anew.
     virtual void migrate(System& s) = 0;
@@ -204,6 +208,10 @@ public:
     // ---- decomposition (several ranks) -------------------------------------------------
     /// The exchange of a decomposed run (not owned; nullptr: one rank).
     void set_exchange(Exchange* e) { exchange_ = e, need_rebuild_ = true; }
+    Exchange* exchange() const { return exchange_; }
+    /// Counts the id of a grain another rank adds (injection on ranks: every rank numbers the
+    /// same grains alike, and the owner's add_particle takes that id).
+    void skip_id() { ++next_id_; }
     /// Every touching contact of an owned grain, keyed by ids (walls: owned grains only).
     std::vector<ContactHistory> contact_history() const;
     /// Springs the next list build takes for the contacts it finds (by ids), besides its own

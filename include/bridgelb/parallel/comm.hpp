@@ -42,6 +42,8 @@ std::vector<std::int64_t> all_gather(std::int64_t v);
 /// Σ over ranks in rank order (the same bits on every rank).
 double sum(double v);
 std::int64_t sum(std::int64_t v);
+/// Element-wise bitwise or over the ranks, in place (MPI_Allreduce, MPI_BOR: exact).
+void or_each(std::span<std::uint8_t> bits);
 /// Σ modulo 2⁶⁴ (exact, order-free).
 std::uint64_t sum_wrapping(std::uint64_t v);
 /// Every rank's bytes gathered on rank 0, by rank (MPI_Gatherv); the other ranks get an empty

@@ -285,12 +285,15 @@ std::size_t Injector::step(System& sys) {
             for (int a = 0; a < 200 && !ok; ++a) {
                 double a1, a2;
                 if (r_.radius > 0) {
-                    const double rr = (r_.radius - r) * std::sqrt(uni(rng_)), ph = 2 * M_PI * uni(rng_);
+                    const double rr = (r_.radius - r) * std::sqrt(uni(rng_)),
+                                 ph = 2 * M_PI * uni(rng_);
                     a1 = rr * std::cos(ph), a2 = rr * std::sin(ph);
                 } else {
-                    a1 = (2 * uni(rng_) - 1) * (r_.half_u - r), a2 = (2 * uni(rng_) - 1) * (r_.half_v - r);
+                    a1 = (2 * uni(rng_) - 1) * (r_.half_u - r),
+                    a2 = (2 * uni(rng_) - 1) * (r_.half_v - r);
                 }
-                x = r_.centre + a1 * u + a2 * v + (r + uni(rng_) * std::max(depth - 2 * r, 0.0)) * n;
+                x = r_.centre + a1 * u + a2 * v +
+                    (r + uni(rng_) * std::max(depth - 2 * r, 0.0)) * n;
                 if (!clear_of_walls(sys, x, r)) continue;
                 ok = true;
                 for (const auto& p : placed) {

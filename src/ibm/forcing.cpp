@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -37,9 +38,8 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
         grow(cidx_, ms);
     bz_.resize(2 * nb);
     if (tbuf_.size() < std::size_t(threads)) tbuf_.resize(std::size_t(threads));
-    // One row of counters per thread, rows ≥ 64 bytes apart: every first mark increments one,
-    // and rows sharing a cache line would bounce it between the cores.
-    tstride_ = (std::size_t(threads) + 7) / 8 * 8 + 8;
+    // One mark count per thread, 64 bytes apart (no shared cache line).
+    tstride_ = 8;
     tcount_.assign(std::size_t(threads) * tstride_, 0),
         slip_part_.assign(2 * std::size_t(threads), 0.0);
     if (std::int64_t(slot_of_.size()) != cells) slot_of_.assign(std::size_t(cells), -1);
@@ -163,10 +163,9 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
 #pragma omp parallel num_threads(nt)
     {
         const int T = omp_get_num_threads(), t = omp_get_thread_num();
-        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[t·stride + k]:
-        // cells of block k that this thread marked first.
+        // Thread k numbers the cells [k·chunk, (k+1)·chunk) of the map; tcount_[k·stride]: the
+        // marks in block k.
         const std::int64_t chunk = (cells + T - 1) / T;
-        std::int64_t* first_marks = tcount_.data() + std::size_t(t) * tstride_;
         // 0. Clear the field where the last call wrote (nothing below reads or writes it
         //    before the final phase, which is several barriers away).
 #pragma omp for schedule(static) nowait
@@ -217,18 +216,14 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                                 lin = row + c0[0][kx];
                                 w = phi[0][kx] * phi[1][ky] * phi[2][kz];
                                 // Most cells are marked already (≈ 6.6 entries a cell): a plain
-                                // load first, the (serialising) exchange only for new ones.
-                                // Alone, the thread needs no exchange; the block of a new mark
-                                // by comparisons (T is small), not a 64-bit division.
+                                // load first, so a shared line is written only for new marks.
+                                // Threads may mark one cell together (the same value): relaxed
+                                // stores, no exchange (a locked exchange drained the store
+                                // buffer of these entries' stores: 18 % of the call at 2
+                                // threads); the marks are counted in phase 2 instead.
                                 std::atomic_ref<std::uint8_t> mk(mark_[std::size_t(lin)]);
-                                if (mk.load(std::memory_order_relaxed) != epoch &&
-                                    (T == 1 ? (mk.store(epoch, std::memory_order_relaxed), true)
-                                            : mk.exchange(epoch, std::memory_order_relaxed) !=
-                                                  epoch)) {
-                                    int blk = 0;
-                                    while (lin >= std::int64_t(blk + 1) * chunk) ++blk;
-                                    ++first_marks[blk];
-                                }
+                                if (mk.load(std::memory_order_relaxed) != epoch)
+                                    mk.store(epoch, std::memory_order_relaxed);
                             }
                             m_lin_[first + std::size_t(e)] = lin, m_w_[first + std::size_t(e)] = w;
                             wsum += w;
@@ -244,13 +239,29 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         t1 = clock::now();
 
         // 2. Number the marked cells in ascending linear index (the predictor then walks the
-        //    population arrays in memory order): each thread numbers the marks of its block of
-        //    the map after those of the blocks before it (counted while marking, so no scan).
+        //    population arrays in memory order): each thread counts the marks of its block of
+        //    the map (8 at a time), then numbers them after those of the blocks before it.
+        constexpr std::uint64_t kOnes = 0x0101010101010101ull;
         const std::int64_t clo = std::min(cells, t * chunk), chi = std::min(cells, clo + chunk);
+        {
+            std::int64_t c = 0, i = clo;
+            for (; i < chi && (i & 7); ++i) c += mark_[std::size_t(i)] == epoch;
+            constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+            for (; i + 8 <= chi; i += 8) {
+                std::uint64_t v;
+                std::memcpy(&v, mark_.data() + i, 8);
+                v ^= kOnes * epoch;  // a zero byte: a mark of this call
+                // high bit of each byte set where the byte is not zero (exact, no borrow)
+                const std::uint64_t nonzero = (((v & kLow7) + kLow7) | v) & ~kLow7;
+                c += 8 - std::popcount(nonzero);
+            }
+            for (; i < chi; ++i) c += mark_[std::size_t(i)] == epoch;
+            tcount_[std::size_t(t) * tstride_] = c;
+        }
+#pragma omp barrier
         std::int64_t slo = 0, shi = 0, total = 0;
         for (int k = 0; k < T; ++k) {
-            std::int64_t c = 0;
-            for (int j = 0; j < T; ++j) c += tcount_[std::size_t(j) * tstride_ + std::size_t(k)];
+            const std::int64_t c = tcount_[std::size_t(k) * tstride_];
             if (k == t) slo = total, shi = total + c;
             total += c;
         }
@@ -268,7 +279,6 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             runs.clear();
             std::int64_t at = slo;
             {
-                constexpr std::uint64_t kOnes = 0x0101010101010101ull;
                 const std::int64_t plane = std::int64_t(n[0]) * n[1];
                 int x0 = int(clo % n[0]), y = int((clo / n[0]) % n[1]), z = int(clo / plane);
                 for (std::int64_t r0 = clo; r0 < chi;) {

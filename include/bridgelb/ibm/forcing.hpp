@@ -129,8 +129,8 @@ private:
     std::vector<std::int64_t> m_lin_;
     std::vector<int> m_slot_;
     std::vector<double> m_w_;
-    std::vector<std::int64_t> tcount_;  // per thread, per block of the map: cells it marked first
-    std::size_t tstride_ = 0;           // tcount_ row length (padded: no shared cache line)
+    std::vector<std::int64_t> tcount_;  // per thread: the marks in its block of the map
+    std::size_t tstride_ = 0;           // tcount_ entries apart (padded: no shared cache line)
     std::vector<int> bz_;               // per body: unwrapped z range of its stencils (lo, hi)
     std::vector<V3> dfm_;
     // stencil cells (slots)

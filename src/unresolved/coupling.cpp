@@ -161,6 +161,12 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     // ρ of the last step in one streaming pass (the stencil reads each cell up to seven times)
     if (need_p) rho_.resize(std::size_t(C)), fl.fill_density(rho_);
     if (need_p || need_v) {
+        // Cells away from the box faces with fluid all round take the neighbours at fixed
+        // offsets (the same arithmetic as the general path, so the same bits).
+        const bool any_solid = fl.fluid_cells() != C;
+        const std::uint8_t* flags = fl.flags().data();
+        const std::int64_t sx = 1, sy = fl.nx(), sz = std::int64_t(fl.nx()) * fl.ny();
+        const std::int64_t step[3] = {sx, sy, sz};
 #pragma omp parallel for collapse(2) schedule(static)
         for (int z = 0; z < fl.nz(); ++z)
             for (int y = 0; y < fl.ny(); ++y)
@@ -168,6 +174,23 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
                     const auto l = st.lin(x, y, z);
                     if (!touched_[l]) continue;
                     double gr[3] = {0, 0, 0}, lap[3] = {0, 0, 0};
+                    const bool inner =
+                        x > 0 && x < fl.nx() - 1 && y > 0 && y < fl.ny() - 1 && z > 0 &&
+                        z < fl.nz() - 1 &&
+                        (!any_solid || (!flags[l - sx] && !flags[l + sx] && !flags[l - sy] &&
+                                        !flags[l + sy] && !flags[l - sz] && !flags[l + sz]));
+                    if (inner) {
+                        for (int a = 0; a < 3; ++a) {
+                            const auto p = l + step[a], m = l - step[a];
+                            if (need_p) gr[a] = 0.5 * (rho_[std::size_t(p)] - rho_[std::size_t(m)]);
+                            if (need_v)
+                                for (int b = 0; b < 3; ++b)
+                                    lap[b] += U[3 * p + b] + U[3 * m + b] - 2.0 * U[3 * l + b];
+                        }
+                        for (int a = 0; a < 3; ++a)
+                            gradrho_[3 * l + a] = gr[a], lapu_[3 * l + a] = lap[a];
+                        continue;
+                    }
                     for (int a = 0; a < 3; ++a) {
                         const auto p = st.nb(x, y, z, a, +1), m = st.nb(x, y, z, a, -1);
                         if (need_p) {
@@ -207,8 +230,9 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
             const double wt = w_[k].w;
             e += wt * eps[c];
             nu += wt * fl.viscosity_at(c);
+            const double we = wt / eps[c];  // one division per entry, not one per component
             for (int a = 0; a < 3; ++a) {
-                u[a] += wt * U[3 * c + a] / eps[c];
+                u[a] += we * U[3 * c + a];
                 gp[a] += wt * gradrho_[3 * c + a];
                 lu[a] += wt * lapu_[3 * c + a];
             }
@@ -234,33 +258,39 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
             vt_[i] = g.v[i] + G / m;
         }
     }
-    // 5. spread
+    // 5. spread, into the fluid's own fields: its per-cell force F is the force density that
+    //    scales with ε (ρ_f ε g), then the explicit exchange −Σ W f_exp and the drag's known part
+    //    Σ W β' ṽ (its −K U/ε is implicit in the kernel); no per-cell copy of either part.
     auto K = fl.drag_coefficient();
-    M_.resize(3 * std::size_t(C)), Fe_.resize(3 * std::size_t(C));
-    auto& M = M_;
-    auto& Fe = Fe_;
+    auto F = fl.force_field();
+    force_eps_ = force_eps;
 #pragma omp parallel for schedule(static)
     for (std::int64_t c = 0; c < C; ++c) {
         K[c] = 0;
-        for (int a = 0; a < 3; ++a) M[3 * c + a] = 0, Fe[3 * c + a] = 0;
+        for (int a = 0; a < 3; ++a) F[3 * c + a] = eps[c] * force_eps[a];
     }
     by_slab([&](std::size_t i) {
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
             const auto c = w_[k].cell;
-            const double wt = w_[k].w;
-            K[c] += wt * beta_[i];
-            for (int a = 0; a < 3; ++a) {
-                M[3 * c + a] += wt * beta_[i] * vt_[i][a];
-                Fe[3 * c + a] -= wt * fexp_[i][a];
-            }
+            const double wt = w_[k].w, wb = wt * beta_[i];
+            K[c] += wb;
+            for (int a = 0; a < 3; ++a) F[3 * c + a] += wb * vt_[i][a] - wt * fexp_[i][a];
         }
     });
-    // The fluid's per-cell force: the explicit exchange, the drag's known part M (its −K U/ε
-    // is implicit in the kernel) and the force density that scales with ε (ρ_f ε g).
-    auto F = fl.force_field();
-#pragma omp parallel for schedule(static)
-    for (std::int64_t c = 0; c < C; ++c)
-        for (int a = 0; a < 3; ++a) F[3 * c + a] = Fe[3 * c + a] + M[3 * c + a] + eps[c] * force_eps[a];
+}
+
+Vec3 Coupling::fluid_exchange(const lbm::Fluid<double>& fl) const {
+    // Σ_c (F − ε ρ_f g − K U/ε): the coupling part of the force the fluid received in the last
+    // step (before_fluid's fields, the U that step solved for). Fixed order: reproducible.
+    const auto U = fl.porous_velocity();
+    const auto eps = fl.void_fraction();
+    const auto K = fl.drag_coefficient();
+    const auto F = fl.force_field();
+    Vec3 fx = Vec3::Zero();
+    for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c)
+        for (int a = 0; a < 3; ++a)
+            fx[a] += F[3 * c + a] - eps[c] * force_eps_[a] - K[c] * U[3 * c + a] / eps[c];
+    return fx;
 }
 
 void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) {
@@ -272,25 +302,19 @@ void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) 
         Vec3 u = Vec3::Zero();
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
             const auto c = w_[k].cell;
-            for (int a = 0; a < 3; ++a) u[a] += w_[k].w * U[3 * c + a] / eps[c];
+            const double we = w_[k].w / eps[c];
+            for (int a = 0; a < 3; ++a) u[a] += we * U[3 * c + a];
         }
         ub_i_[i] = u;
         fd_i_[i] = beta_[i] * (u - vt_[i]);
         force[i] = fd_i_[i] + fexp_[i];
     }
-    // Bookkeeping: the coupling part of the force the fluid received, Σ_c (Fe + M − K U/ε).
-    Vec3 fx = Vec3::Zero(), gx = Vec3::Zero();
-    const auto K = fl.drag_coefficient();
-    const auto& M = M_;
-    const auto& Fe = Fe_;
-    for (std::int64_t c = 0; c < fl.grid().interior_cells(); ++c) {
-        if (K[c] == 0 && Fe[3 * c] == 0 && Fe[3 * c + 1] == 0 && Fe[3 * c + 2] == 0) continue;
-        for (int a = 0; a < 3; ++a) fx[a] += Fe[3 * c + a] + M[3 * c + a] - K[c] * U[3 * c + a] / eps[c];
-    }
+    Vec3 gx = Vec3::Zero();
     for (std::size_t i = 0; i < N; ++i) gx += force[i];
-    fluid_ex_ = fx, grain_ex_ = gx;
+    grain_ex_ = gx;
 #ifndef NDEBUG
     {
+        const Vec3 fx = fluid_exchange(fl);
         double scale = 0;
         for (std::size_t i = 0; i < N; ++i) scale += force[i].norm();
         assert((fx + gx).norm() <= 1e-9 * std::max(scale, 1e-300) + 1e-300 &&

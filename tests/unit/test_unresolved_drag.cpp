@@ -168,7 +168,7 @@ TEST(UnresolvedCoupling, GrainsGainWhatTheFluidLoses) {
         c.before_fluid(fl, GrainsView{x, v, d, m, {}, other, {}});
         fl.step();
         c.after_fluid(fl, f);
-        const Vec3 fx = c.fluid_exchange(), gx = c.grain_exchange();
+        const Vec3 fx = c.fluid_exchange(fl), gx = c.grain_exchange();
         EXPECT_LT((fx + gx).norm(), 1e-13 * std::max(gx.norm(), 1e-6));
         auto p1 = fl.population_momentum();
         // round-off of summing 640 cells × 19 populations of O(0.1): ~1e-13 absolute
@@ -252,7 +252,7 @@ TEST(UnresolvedWallCorrection, ScalesTheDragOfBothGrainAndFluid) {
         c.before_fluid(fl, GrainsView{x, v, d, m, fixed, {}, g});
         fl.step();
         c.after_fluid(fl, f);
-        EXPECT_LT((c.fluid_exchange() + c.grain_exchange()).norm(), 1e-14);
+        EXPECT_LT((c.fluid_exchange(fl) + c.grain_exchange()).norm(), 1e-14);
         return c.grain_drag()[0][0] / c.grain_fluid_velocity()[0][0];
     };
     CouplingOptions off, on;

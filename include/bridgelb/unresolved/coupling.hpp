@@ -14,7 +14,8 @@
 //      Euler over the fluid step: β'_i = β_i/(1 + β_i Δt/m_i), ṽ_i = v_i + Δt G_i/m_i
 //      (G_i the other known forces: gravity and the last contact forces, so a grain resting on
 //      a floor is not predicted to fall), so grains far lighter than β Δt stay stable;
-//   5. spread to the fluid: K_c = Σ W β', M_c = Σ W β' ṽ, F_c = −Σ W (f_∇p + f_∇τ).
+//   5. spread to the fluid: K_c = Σ W β', M_c = Σ W β' ṽ, F_c = −Σ W (f_∇p + f_∇τ) (M_c and
+//      F_c summed into the fluid's force field).
 // The fluid step then applies F_c + M_c − K_c U_c/ε_c (implicit in U_c). After it, the grain
 // gets f_d,i = Σ_c W_ic β'_i (U_c/ε_c − ṽ_i) = β'_i (ū_i − ṽ_i): summed over grains this is
 // exactly minus the drag the fluid received, so what the grains gain the fluid loses, to
@@ -73,7 +74,9 @@ public:
     void after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force);
 
     // Diagnostics of the last exchange (lattice units).
-    Vec3 fluid_exchange() const { return fluid_ex_; }   ///< Σ_c of the coupling forces on the fluid
+    /// Σ_c of the coupling forces on the fluid in the last step, computed on demand from the
+    /// fluid's fields (one pass over the box: a diagnostic, not part of the step).
+    Vec3 fluid_exchange(const lbm::Fluid<double>& fl) const;
     Vec3 grain_exchange() const { return grain_ex_; }   ///< Σ_i of the forces on the grains
     const std::vector<double>& grain_eps() const { return eps_i_; }
     const std::vector<double>& grain_reynolds() const { return re_i_; }
@@ -94,8 +97,9 @@ public:
     int nslab_ = 1;
     std::vector<double> beta_, eps_i_, re_i_, wall_c_, solid_frac_, gradrho_, lapu_;
     std::vector<Vec3> vt_, fexp_, ub_i_, fd_i_;
-    std::vector<double> M_, Fe_, rho_;  // per cell: the drag's known part Σ W β' ṽ, the explicit exchange
-    Vec3 fluid_ex_ = Vec3::Zero(), grain_ex_ = Vec3::Zero();
+    std::vector<double> rho_;        // per cell: ρ of the last step (for ∇p)
+    Vec3 force_eps_ = Vec3::Zero();  // the last before_fluid's force_eps (in F, not exchange)
+    Vec3 grain_ex_ = Vec3::Zero();
 };
 
 }  // namespace bridgelb::unresolved

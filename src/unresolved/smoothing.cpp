@@ -23,6 +23,7 @@ int kernel_weights(const KernelDomain& dom, const std::array<double, 3>& p, doub
         }
     }
     const std::size_t start = out.size();
+    const bool wider_than_box = width > std::min({n[0], n[1], n[2]});
     double sum = 0;
     auto wrap = [&](int c, int a, bool& ok) {
         if (c >= 0 && c < n[a]) return c;
@@ -48,10 +49,11 @@ int kernel_weights(const KernelDomain& dom, const std::array<double, 3>& p, doub
                 if (w == 0) continue;
                 const std::int64_t cell = (std::int64_t(z) * dom.ny + y) * dom.nx + x;
                 if (!dom.solid.empty() && dom.solid[cell]) continue;
-                // a kernel wider than a periodic box would visit a cell twice: merge
+                // a kernel wider than a periodic box would visit a cell twice: merge (only then
+                // is the search over this grain's entries needed)
                 bool merged = false;
-                for (std::size_t q = start; q < out.size(); ++q)
-                    if (out[q].cell == cell && width > std::min({n[0], n[1], n[2]})) {
+                for (std::size_t q = start; wider_than_box && q < out.size(); ++q)
+                    if (out[q].cell == cell) {
                         out[q].w += w, merged = true;
                         break;
                     }

@@ -146,12 +146,12 @@ int run(const bench::Options& o, const Visc& visc, const char* rheo) {
                            {"predict", ft.predict / steps},
                            {"markers", ft.markers / steps},
                            {"sweeps", ft.sweeps / steps}}},
-                         {"target_ratio", 1.6}};
+                         {"target_ratio", 1.3}};
         std::printf("%s\n", j.dump(2).c_str());
     } else {
         std::printf("ibm %d^3, %d grains d=%.0f, %s %s, %d threads, %d steps x %d rounds (best): "
                     "fluid %.1f MLUPS (%.1f without the force field), coupled %.1f MLUPS, "
-                    "coupled/fluid step %.3f (target <= 1.6); forcing %.4f s/step, loads+motion "
+                    "coupled/fluid step %.3f (target <= 1.3); forcing %.4f s/step, loads+motion "
                     "%.4f s/step, %zu markers, %zu stencil cells\n",
                     n, grains, 2 * R, o.collision.c_str(), rheo, threads, steps, rounds,
                     mlups(best.fluid), mlups(best.plain), mlups(best.coupled), ratio, best.force,

@@ -153,10 +153,14 @@ InsertReport insert_random(System& sys, const InsertRequest& req) {
         const double r = items[k].d / 2;
         bool ok = false;
         Vec3 x;
+        // Whole grains inside: centres in the bounds shrunk by r; centres only: the bounds.
+        const double m = req.whole_grain_inside ? r : 0.0;
         for (int a = 0; a < req.max_attempts && !ok; ++a) {
-            x = Vec3(lo.x() + r + uni(rng) * (hi.x() - lo.x() - 2 * r), lo.y() + r + uni(rng) * (hi.y() - lo.y() - 2 * r),
-                     lo.z() + r + uni(rng) * (hi.z() - lo.z() - 2 * r));
-            if (req.region->sdf(x) > -r || !clear_of_walls(sys, x, r)) continue;
+            x = Vec3(lo.x() + m + uni(rng) * (hi.x() - lo.x() - 2 * m),
+                     lo.y() + m + uni(rng) * (hi.y() - lo.y() - 2 * m),
+                     lo.z() + m + uni(rng) * (hi.z() - lo.z() - 2 * m));
+            if (req.region->sdf(x) > -m || !clear_of_walls(sys, x, r)) continue;
+            if (!req.whole_grain_inside && req.container && req.container->sdf(x) > -r) continue;
             ok = !grid.any(x, r + rmax, [&](int q) {
                 const double c = r + P.r[q];
                 return (P.x[q] - x).squaredNorm() < c * c;
@@ -165,10 +169,16 @@ InsertReport insert_random(System& sys, const InsertRequest& req) {
         if (!ok) {
             const double frac = (placed_vol + 0.0) / rep.region_volume;
             throw InputError(fmt::format(
-                "insertion stopped at volume fraction {:.4f} of the requested {:.4f} ({} of {} particles placed, "
-                "{} attempts for the next one of diameter {:.4g} m): random insertion cannot pack this dense; "
-                "lower the volume fraction, enlarge the region, or insert in stages and let the bed settle",
-                frac, vol_target / rep.region_volume, k, items.size(), req.max_attempts, 2 * r));
+                "insertion stopped at volume fraction {:.4f} of the requested {:.4f} ({} of {} "
+                "particles placed, "
+                "{} attempts for the next one of diameter {:.4g} m): random insertion cannot pack "
+                "this dense; "
+                "lower the volume fraction, enlarge the region, or insert in stages and let the "
+                "bed settle{}",
+                frac, vol_target / rep.region_volume, k, items.size(), req.max_attempts, 2 * r,
+                req.whole_grain_inside ? " (or let only the centres lie in the region: "
+                                         "dem.insert.placement = \"centre\")"
+                                       : ""));
         }
         const std::size_t id = sys.add_particle(x, r, items[k].s, req.velocity);
         grid.add(x, int(id));

@@ -137,6 +137,12 @@ void add_dem_keys(Schema& s) {
                          std::nullopt));
     s.add(vec3_key("dem.insert.velocity", "m/s", "initial velocity of inserted particles", std::vector<double>{0, 0, 0}));
     s.add(int_key("dem.insert.max_attempts", "random tries per particle before insertion gives up", 5000, 1, 1e9));
+    s.add(string_key(
+        "dem.insert.placement",
+        "what must lie in the insertion box: the whole grain, or its centre only (the grain may "
+        "reach "
+        "out of the box, never out of the domain; walls and other grains are still avoided)",
+        "whole", {"whole", "centre"}));
 
     // The shape of an inlet: [dem.inject]'s own (defaults) and each further [[dem.inject.inlet]]
     // of the same stream (centre and direction required), e.g. both ends of a pipe that both

@@ -277,11 +277,23 @@ CaseSetup setup_from_case(const config::Case& c) {
         req.seed = seed;
         req.max_attempts = int(c.integer("dem.insert.max_attempts"));
         req.velocity = c.vec3("dem.insert.velocity");
+        req.whole_grain_inside = c.str("dem.insert.placement") == "whole";
+        if (!req.whole_grain_inside) req.container = geometry::make_box(scene.lo, scene.hi);
         try {
             out.inserted = insert_random(s, req);
         } catch (const InputError& e) {
             c.fail("dem.insert.volume_fraction", e.what());
         }
+    } else {
+        // Without the box nothing is inserted: a key of the insertion would have no effect.
+        for (const char* k :
+             {"dem.insert.volume_fraction", "dem.insert.count", "dem.insert.species",
+              "dem.insert.species_fractions", "dem.insert.velocity", "dem.insert.max_attempts",
+              "dem.insert.placement"})
+            if (c.has(k))
+                c.fail(k,
+                       "has no effect without the insertion box: give dem.insert.region_min and "
+                       "dem.insert.region_max, or remove the key");
     }
     if (c.flag("dem.inject.enabled")) {
         InjectRequest r;

@@ -105,6 +105,37 @@ TEST(DemInsert, ImpossibleVolumeFractionSaysHowFarItGot) {
     }
 }
 
+TEST(DemInsert, CentrePlacementFillsABoxThinnerThanTheGrains) {
+    // A 1 mm thick box cannot hold a whole 2 mm grain; with placement by centre it holds their
+    // centres, each grain inside the container, clear of the others.
+    System s;
+    const int a = s.add_species(grain("g"));
+    InsertRequest req;
+    req.region = geometry::make_box(Vec3(0, 0, 2e-3), Vec3(20e-3, 20e-3, 3e-3));
+    req.count = 20;
+    req.mix = {{a, 1.0, SizeDistribution::classes({2e-3}, {1.0}, SizeDistribution::Basis::Volume)}};
+    EXPECT_THROW(insert_random(s, req), InputError);  // whole grains: no room at all
+    System s2;
+    const int b = s2.add_species(grain("g"));
+    req.mix[0].species = b;
+    req.whole_grain_inside = false;
+    req.container = geometry::make_box(Vec3(0, 0, 0), Vec3(20e-3, 20e-3, 3.5e-3));
+    const auto rep = insert_random(s2, req);
+    ASSERT_EQ(rep.inserted, 20u);
+    const auto& P = s2.particles();
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        EXPECT_GE(P.x[i].z(), 2e-3);
+        EXPECT_LE(P.x[i].z(), 3e-3);
+        EXPECT_LE(req.container->sdf(P.x[i]), -P.r[i] + 1e-15);  // the whole grain in the container
+        EXPECT_LE(P.x[i].z() + P.r[i], 3.5e-3 + 1e-15);
+        for (std::size_t j = 0; j < i; ++j) EXPECT_GE((P.x[i] - P.x[j]).norm(), P.r[i] + P.r[j]);
+    }
+    // some grains reach out of the box (above z = 3 mm), as the rule allows
+    bool out = false;
+    for (std::size_t i = 0; i < P.size(); ++i) out = out || P.x[i].z() + P.r[i] > 3e-3;
+    EXPECT_TRUE(out);
+}
+
 TEST(DemInsert, SpeciesMixedByVolume) {
     System s;
     const int a = s.add_species(grain("smp")), b = s.add_species(grain("caco3"));

@@ -51,6 +51,13 @@ struct InsertRequest {
     std::uint64_t seed = 1;
     int max_attempts = 5000;      ///< random tries per particle before giving up
     Vec3 velocity = Vec3::Zero();
+    /// true: the whole grain inside the region (sdf < −r); false: only its centre (sdf < 0),
+    /// the grain may reach out of it (LIGGGHTS' `all_in no`), so a region thinner than a
+    /// grain can still hold grains. Walls and other grains are avoided either way.
+    bool whole_grain_inside = true;
+    /// With centres only: a shape the whole grain must lie in (the domain box, so no grain
+    /// reaches through an open face); null: none.
+    geometry::ShapePtr container;
 };
 
 struct InsertReport {

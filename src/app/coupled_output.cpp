@@ -1,18 +1,20 @@
 #include "bridgelb/app/coupled_output.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/dem/output.hpp"
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
-#include "bridgelb/coupling/heat.hpp"
+#include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/digest.hpp"
 #include "bridgelb/study/fields.hpp"
 #include "bridgelb/study/monitors.hpp"
 #include "bridgelb/version.hpp"
@@ -38,7 +40,9 @@ CoupledOutput::CoupledOutput(const config::Case& c, const coupling::LatticeSetup
       th_(th),
       name_(c.str("simulation.name")),
       mode_(c.str("simulation.mode")),
-      pvd_(opt.out_dir + "/" + name_ + ".pvd", restored_pvd_entries(ck)) {
+      root_(parallel::rank() == 0) {
+    // On MPI ranks every rank holds the grains and the monitors; rank 0 alone writes.
+    if (root_) pvd_.emplace(opt.out_dir + "/" + name_ + ".pvd", restored_pvd_entries(ck));
     // Intervals in steps: the fluid frames' output.interval (or output.every), the grain
     // frames' output.particle_interval (or the older coupling.particle_interval; else the
     // fluid's), the grains CSV's output.grains_csv_interval (else the grain frames').
@@ -71,9 +75,11 @@ CoupledOutput::CoupledOutput(const config::Case& c, const coupling::LatticeSetup
     meta_["units"] = "SI: m, s, kg/m^3, Pa (gauge), m/s, N";
 
     const std::string csv_path = opt.out_dir + "/" + name_ + "_loss.csv";
-    if (ck.restarting()) keep_csv_rows_upto(csv_path, double(ck.restart_driver().step));
-    csv_.open(csv_path, ck.restarting() ? std::ios::app : std::ios::trunc);
-    if (!csv_) throw RunError("cannot write " + csv_path);
+    if (root_) {
+        if (ck.restarting()) keep_csv_rows_upto(csv_path, double(ck.restart_driver().step));
+        csv_.open(csv_path, ck.restarting() ? std::ios::app : std::ios::trunc);
+        if (!csv_) throw RunError("cannot write " + csv_path);
+    }
     // The loss rate, Q/Q0, regions and bridges: the study's loss monitor (study/monitors.hpp,
     // Q0 by its pre-arrival rule) on a snapshot of the grains (study/snapshot.hpp).
     study::LossOptions lo;
@@ -94,7 +100,7 @@ CoupledOutput::CoupledOutput(const config::Case& c, const coupling::LatticeSetup
         for (int f : other_open_) h += fmt::format(",q_{}_m3_s", kFaceNames[f]);
         csv_ << "step," << h << "\n";
     }
-    if (csv_out_.on) {
+    if (csv_out_.on && root_) {
         const std::string grains_path = opt.out_dir + "/" + name_ + "_grains.csv";
         if (ck.restarting()) keep_csv_rows_upto(grains_path, ck.restart_driver().time_s, 1e-8, 1);
         grains_csv_.open(grains_path, ck.restarting() ? std::ios::app : std::ios::trunc);
@@ -150,8 +156,7 @@ void CoupledOutput::monitor() {
     std::string line = study::LossMonitor::csv_row(row);
     line.pop_back();
     for (int f : other_open_) line += fmt::format(",{:.9g}", coupler_.outflow(f));
-    csv_ << st_.step << "," << line << "\n";
-    csv_.flush();
+    if (root_) csv_ << st_.step << "," << line << "\n", csv_.flush();
 }
 
 void CoupledOutput::write_due() {
@@ -181,12 +186,14 @@ void CoupledOutput::write_fluid() {
     img.metadata["dx [m]"] = fmt::format("{:.9g}", conv_.dx());
     img.metadata["dt [s]"] = fmt::format("{:.9g}", conv_.dt());
     const std::string file = fmt::format("{}_fluid_{:08d}.vti", name_, st_.step);
+    if (!root_) return;
     io::write_vti(opt_.out_dir + "/" + file, img);
-    pvd_.add(st_.time, file, 0);
+    pvd_->add(st_.time, file, 0);
 }
 
 void CoupledOutput::write_grains() {
     grains_out_.last = st_.step;
+    if (!root_) return;  // every rank holds the same grains: rank 0 writes them
     meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
     const auto& P = dem_.particles();
     const std::size_t n = P.size();
@@ -208,16 +215,17 @@ void CoupledOutput::write_grains() {
                      {"bridge", std::vector<double>(bridge.begin(), bridge.end())}};
     const std::string file = fmt::format("{}_grains_{:08d}.vtp", name_, st_.step);
     dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
-    pvd_.add(st_.time, file, 1);
+    pvd_->add(st_.time, file, 1);
     if (contacts_) {
         const std::string cfile = fmt::format("{}_contacts_{:08d}.vtp", name_, st_.step);
         dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, dem_, meta_, {{"bridge", bridge}});
-        pvd_.add(st_.time, cfile, 2);
+        pvd_->add(st_.time, cfile, 2);
     }
 }
 
 void CoupledOutput::write_grains_csv() {
     csv_out_.last = st_.step;
+    if (!root_) return;
     const auto& P = dem_.particles();
     const std::size_t n = P.size();
     fh_.resize(n, Vec3::Zero());
@@ -298,6 +306,8 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
         j["study"]["bridge_tolerance_m"] = c.real("coupling.bridge_tolerance");
         j["study"]["fracture_volume_m3"] = p.frame.volume();
     }
+    // parallel/digest.hpp: x, v, ω of every grain, equal across rank counts when they are
+    j["grains_digest"] = fmt::format("{:016x}", parallel::grains_digest(dem));
     coupler_.summarise(j);
     if (heat_) {
         j["thermal"] = heat_->summary();
@@ -314,7 +324,8 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
             j["thermal"]["activation_depth_median_m"] = depth[depth.size() / 2];
         }
     }
-    io::write_file_atomically(opt_.out_dir + "/" + name_ + "_summary.json", j.dump(2) + "\n");
+    if (root_)
+        io::write_file_atomically(opt_.out_dir + "/" + name_ + "_summary.json", j.dump(2) + "\n");
     return j;
 }
 

@@ -70,6 +70,27 @@ void refuse_unsupported_precision(const config::Case& c) {
                "(thermal.enabled = true): set lattice.precision = \"double\"");
 }
 
+// What the unresolved mode does not carry to several ranks yet (its fluid and coupling are
+// decomposed, its grains held whole by every rank: run_coupled.cpp).
+void refuse_unresolved_on_ranks(const config::Case& c, const RunOptions& opt) {
+    const std::string why = fmt::format(
+        "is not carried to MPI ranks in simulation.mode = \"unresolved\" yet (this run has {} "
+        "ranks)",
+        parallel::size());
+    if (c.flag("thermal.enabled"))
+        c.fail("thermal.enabled",
+               "the mud's temperature " + why + ": set thermal.enabled = false or run on one rank");
+    if (c.flag("output.vtk"))
+        c.fail("output.vtk", "the fluid's VTK frames: writing them " + why +
+                                 ": set output.vtk = false (the grain frames, CSV monitors and "
+                                 "summary are written) or run on one rank");
+    if (c.integer("checkpoint.every_steps") > 0)
+        c.fail("checkpoint.every_steps",
+               "a checkpoint " + why + ": set checkpoint.every_steps = 0 or run on one rank");
+    if (!opt.restart.empty())
+        throw InputError("--restart: a restart " + why + ": run it on one rank");
+}
+
 }  // namespace
 
 // [thermal] keys that would have no effect: the whole section in a dry DEM run (no mud), the
@@ -111,19 +132,20 @@ int run_case_file(const std::string& file, const std::vector<std::string>& overr
 
 int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
     const std::string mode = c.str("simulation.mode");
-    // The fluid and the dry DEM are decomposed over MPI ranks so far: a coupled mode on several
-    // ranks would run each rank's copy of the whole case.
-    const bool decomposed = mode == "fluid" || mode == "dem";
+    // The fluid, the dry DEM and the unresolved coupling are decomposed over MPI ranks; the
+    // resolved mode on several ranks would run each rank's copy of the whole case.
+    const bool decomposed = mode == "fluid" || mode == "dem" || mode == "unresolved";
     if (!decomposed && parallel::size() > 1)
         throw InputError(fmt::format(
-            "simulation.mode = \"{}\" is not decomposed over MPI ranks yet (only \"fluid\" "
-            "and \"dem\" are): run it on one rank, without mpirun (or mpirun -np 1)",
+            "simulation.mode = \"{}\" is not decomposed over MPI ranks yet (\"fluid\", \"dem\" "
+            "and \"unresolved\" are): run it on one rank, without mpirun (or mpirun -np 1)",
             mode));
     if (!decomposed && opt.ranks_grid != std::array<int, 3>{0, 0, 0})
         throw InputError(fmt::format(
-            "--ranks-grid: simulation.mode = \"{}\" is not decomposed (only \"fluid\" and "
-            "\"dem\" are); drop --ranks-grid",
+            "--ranks-grid: simulation.mode = \"{}\" is not decomposed (\"fluid\", \"dem\" and "
+            "\"unresolved\" are); drop --ranks-grid",
             mode));
+    if (mode == "unresolved" && parallel::size() > 1) refuse_unresolved_on_ranks(c, opt);
     refuse_study_keys_outside_coupled(c);
     refuse_idle_thermal_keys(c);
     refuse_unsupported_precision(c);

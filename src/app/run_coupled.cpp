@@ -19,8 +19,9 @@
 #include "bridgelb/app/progress.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/coupler.hpp"
-#include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/coupling/heat.hpp"
+#include "bridgelb/parallel/comm.hpp"
 
 namespace bridgelb::app {
 
@@ -113,7 +114,15 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     CoupledSetup p = prepare_coupled(c, s, conv);
     const EndCriteria ends = end_criteria(c, p);
     dem::System& dem = *p.dem.system;
-    auto coupler = coupling::make_coupler(mode, p.coupler_input(c, s, conv));
+    auto input = p.coupler_input(c, s, conv);
+    input.ranks_grid = opt.ranks_grid;
+    // On MPI ranks (the unresolved mode): the coupler's fluid is the rank's block; every rank
+    // holds every grain and steps the same DEM on the same loads (the coupler's are one rank's,
+    // bitwise), so the loop, the grain exchange and the study run as on one rank; rank 0 alone
+    // writes.
+    const int nranks = parallel::size();
+    const bool root = parallel::rank() == 0;
+    auto coupler = coupling::make_coupler(mode, input);
     if ((ck.periodic() || ck.restarting()) && !coupler->can_checkpoint())
         throw InputError(fmt::format(
             "simulation.mode = \"{}\" cannot checkpoint yet: set checkpoint.every_steps = 0 "
@@ -148,13 +157,15 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
         if (hooks.summary) *hooks.summary = std::move(j);
     };
 
-    if (opt.verbose)
+    const auto fluid_cells = coupler->fluid_cells();
+    if (opt.verbose && root)
         std::cerr << fmt::format(
             "bridgelb {} ({}): {} cells ({} fluid), {} steps of {:.4g} s, {} DEM substeps, {} "
-            "threads → {}\n",
-            name, mode, (long long)s.nx * s.ny * s.nz, coupler->fluid_cells(), steps, dt,
-            p.substeps, omp_get_max_threads(), opt.out_dir);
-    Progress progress(opt.progress, steps, double(coupler->fluid_cells()));
+            "threads{} → {}\n",
+            name, mode, (long long)s.nx * s.ny * s.nz, fluid_cells, steps, dt, p.substeps,
+            omp_get_max_threads(), nranks > 1 ? fmt::format(", {} ranks", nranks) : "",
+            opt.out_dir);
+    Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
     } else {
@@ -371,13 +382,16 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             out.write_due();
         }
         whole.reset();
-        if (const int sig = ck.stop_signal()) {
+        int sig = ck.stop_signal();
+        if (nranks > 1)  // a signal reaches the ranks at different steps: they agree here
+            for (double v : parallel::all_gather(double(sig))) sig = std::max(sig, int(v));
+        if (sig) {
             // A stopped run keeps its results: the current frame and the summary, as at the end.
             const std::string file = coupler->can_checkpoint() ? checkpoint() : "";
             out.write_all();
             end = {sig == SIGINT ? "SIGINT" : "SIGTERM", fmt::format("signal at step {}", st.step)};
             summary(sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM", progress);
-            return ck.stopped(sig, st.step, st.time, file);
+            return root ? ck.stopped(sig, st.step, st.time, file) : 128 + sig;
         }
         if (ck.due(st.step)) checkpoint(), last_checkpoint = st.step;
         if (decided) break;
@@ -401,7 +415,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     if (ck.periodic() && last_checkpoint != st.step) checkpoint();
     progress.finish(st.step, st.time);
     summary(status, progress);
-    if (opt.verbose) out.verdict(end, progress);
+    if (opt.verbose && root) out.verdict(end, progress);
     return 0;
 }
 

@@ -8,6 +8,10 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/io/checkpoint.hpp"
+#include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/digest.hpp"
+#include "bridgelb/parallel/field_halo.hpp"
+#include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/rheology/lattice.hpp"
 #include "bridgelb/rheology/mapping.hpp"
 #include "bridgelb/unresolved/coupling.hpp"
@@ -22,7 +26,8 @@ class UnresolvedCoupler final : public Coupler {
         : conv_(in.conv),
           origin_(in.setup.origin),
           opt_(unresolved::read_options(in.c, in.conv.dx(), in.d_max)),
-          fs_(make_fluid(in.c, in.setup, in.conv)),
+          fs_(make_fluid(in.c, in.setup, in.conv,
+                         {parallel::size(), parallel::rank(), in.ranks_grid})),
           cpl_(opt_.coupling),
           walls_(in.walls) {
         // The case's fluid as every mode builds it (faces, Bouzidi walls, collision), with the
@@ -32,6 +37,7 @@ class UnresolvedCoupler final : public Coupler {
         mud_ = mud_on_lattice(in.setup, conv_);
         local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(in.setup.mud->law);
         if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
+        if (decomposed()) decompose();
         // ∇P̄ = ρ g + the imposed coupling.pressure_gradient: the fluid gets −∇P̄ + ρ_f ε g (+ the
         // case's driving body force), with ρ the fluid's density or, coupling.hydrostatic =
         // "mixture", the mixture's (set_gradient)
@@ -43,7 +49,7 @@ class UnresolvedCoupler final : public Coupler {
         // Not initialised again: make_fluid left the mud at rest with no force, which is what the
         // first step sees once the coupling adds ρ_f ε g to the −∇P̄ above (they cancel at ε = 1).
         set_gradient(conv_.density());
-        mass0_ = fl.total_mass();
+        mass0_ = parallel::sum(fl.total_mass());
     }
 
     std::string mode() const override { return "unresolved"; }
@@ -59,7 +65,7 @@ class UnresolvedCoupler final : public Coupler {
             double excess = 0;
             for (std::size_t i = 0; i < P.size(); ++i)
                 excess += P.m[i] - rho_f * 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
-            set_gradient(rho_f + excess / (double(fs_.fluid->fluid_cells()) * dx * dx * dx));
+            set_gradient(rho_f + excess / (double(fluid_cells()) * dx * dx * dx));
         }
     }
 
@@ -98,40 +104,77 @@ class UnresolvedCoupler final : public Coupler {
     // light SMP grains diverge (docs/theory/unresolved.md). No substep loads: the drag law
     // holds no gaps (coupling.lubrication does not apply).
 
+    // On ranks: the blocks on the face's plane add their part, in rank order.
     double outflow(int face) const override {
         const auto& fl = *fs_.fluid;
-        const int axis = face / 2, n[3] = {fl.nx(), fl.ny(), fl.nz()};
+        const auto& g = fs_.decomposition.global();
+        const auto& lo = fs_.block.lo;
+        const int axis = face / 2;
         const bool hi = face % 2;
-        const double q = fl.volume_flux(axis, hi ? n[axis] - 1 : 0);  // superficial: the flux
+        const int local =
+            (hi ? g[std::size_t(axis)] - 1 : 0) - (decomposed() ? lo[std::size_t(axis)] : 0);
+        const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+        // superficial: the flux
+        double q = local >= 0 && local < n[axis] ? fl.volume_flux(axis, local) : 0.0;
+        if (decomposed()) q = parallel::sum(q);
         return conv_.to_si_volume_flux(hi ? q : -q);
     }
 
+    // On ranks: the first rank's failing cell (global), the same answer on every rank.
     lbm::Health check_health(double u_limit) const override {
-        return fs_.fluid->check_health(u_limit);
+        auto h = fs_.fluid->check_health(u_limit);
+        if (!decomposed()) return h;
+        static const char* kinds[] = {"non-finite density", "non-finite velocity",
+                                      "|u| above limit"};
+        double kind = 0;
+        for (int k = 0; k < 3; ++k)
+            if (!h.ok && h.what == kinds[k]) kind = k + 1;
+        if (!h.ok && kind == 0) kind = 3;
+        const auto& lo = fs_.block.lo;
+        const auto all = parallel::all_gather(
+            std::vector<double>{kind, h.value, double(h.cell[0] + lo[0]), double(h.cell[1] + lo[1]),
+                                double(h.cell[2] + lo[2])});
+        for (std::size_t r = 0; r < all.size(); r += 5)
+            if (all[r] > 0) {
+                lbm::Health out;
+                out.ok = false, out.what = kinds[int(all[r]) - 1], out.value = all[r + 1];
+                out.cell = {int(all[r + 2]), int(all[r + 3]), int(all[r + 4])};
+                return out;
+            }
+        return {};
     }
     const lbm::Fluid<double>& fluid() const override { return *fs_.fluid; }
 
+    // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
     Vec3 fluid_velocity(const Vec3& x) const override {
         const auto& fl = *fs_.fluid;
         const Vec3 p = (x - origin_) / conv_.dx();
-        const int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
-        if (!fl.grid().interior(c[0], c[1], c[2]) || !fl.is_fluid(c[0], c[1], c[2]))
-            return Vec3::Zero();
-        const auto l = fl.grid().linear(c[0], c[1], c[2]);
-        const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
-        const auto U = fl.porous_velocity();
-        return Vec3(conv_.to_si_velocity(U[3 * l] / e), conv_.to_si_velocity(U[3 * l + 1] / e),
-                    conv_.to_si_velocity(U[3 * l + 2] / e));
+        int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
+        if (decomposed())
+            for (int a = 0; a < 3; ++a) c[a] -= fs_.block.lo[std::size_t(a)];
+        double u[3] = {0, 0, 0};
+        if (fl.grid().interior(c[0], c[1], c[2]) && fl.is_fluid(c[0], c[1], c[2])) {
+            const auto l = fl.grid().linear(c[0], c[1], c[2]);
+            const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
+            const auto U = fl.porous_velocity();
+            for (int a = 0; a < 3; ++a) u[a] = conv_.to_si_velocity(U[3 * l + a] / e);
+        }
+        if (decomposed()) parallel::sum_disjoint(u);
+        return Vec3(u[0], u[1], u[2]);
     }
 
     Vec3 fluid_momentum() const override {
         const auto m = fs_.fluid->population_momentum();
         const double dx = conv_.dx(), s = conv_.density() * dx * dx * dx * dx / conv_.dt();
-        return Vec3(m[0] * s, m[1] * s, m[2] * s);
+        return Vec3(parallel::sum(m[0] * s), parallel::sum(m[1] * s), parallel::sum(m[2] * s));
     }
 
-    double mass_drift() const override { return fs_.fluid->total_mass() / mass0_ - 1.0; }
-    std::int64_t fluid_cells() const override { return fs_.fluid->fluid_cells(); }
+    double mass_drift() const override {
+        return parallel::sum(fs_.fluid->total_mass()) / mass0_ - 1.0;
+    }
+    std::int64_t fluid_cells() const override {
+        return parallel::sum(std::int64_t(fs_.fluid->fluid_cells()));
+    }
 
     void fill_frame(const dem::System& dem, io::ImageData& img) const override {
         (void)dem;
@@ -150,27 +193,61 @@ class UnresolvedCoupler final : public Coupler {
         fl.fill_flags(img.flags);
     }
 
+    // On ranks (collective): every rank gets the whole lattice's, each block placed by its
+    // rank (an exact sum and an or: every cell is one rank's).
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
-        fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
+        if (!decomposed()) return fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
+        std::vector<double> p;
+        std::vector<std::uint8_t> f;
+        fill_pressure_and_flags(*fs_.fluid, conv_, p, f);
+        const auto& g = fs_.decomposition.global();
+        const auto& b = fs_.block;
+        pressure.assign(std::size_t(g[0]) * g[1] * g[2], 0.0), flags.assign(pressure.size(), 0);
+        std::size_t k = 0;
+        for (int z = 0; z < b.n[2]; ++z)
+            for (int y = 0; y < b.n[1]; ++y)
+                for (int x = 0; x < b.n[0]; ++x, ++k) {
+                    const std::size_t at =
+                        std::size_t(b.lo[0] + x) +
+                        std::size_t(g[0]) * (std::size_t(b.lo[1] + y) +
+                                             std::size_t(g[1]) * std::size_t(b.lo[2] + z));
+                    pressure[at] = p[k], flags[at] = f[k];
+                }
+        parallel::sum_disjoint(pressure);
+        parallel::or_each(flags);
     }
 
     void summarise(nlohmann::json& j) const override {
         const auto& o = cpl_.options();
-        j["unresolved"] = {{"drag", unresolved::drag_law_name(o.law)},
-                           {"kernel_width_m", o.kernel_width * conv_.dx()},
-                           {"kernel_width_cells", o.kernel_width},
-                           {"void_fraction_clamp", {o.eps_min, o.eps_max}},
-                           {"pressure_force", o.pressure_force},
-                           {"viscous_force", o.viscous_force},
-                           {"wall_correction",
-                            {{"enabled", o.wall.enabled},
-                             {"amplitude", o.wall.amplitude},
-                             {"range_d", o.wall.range}}},
-                           {"viscosity_clamped_cells_low", clamped_total_[0]},
-                           {"viscosity_clamped_cells_high", clamped_total_[1]},
-                           {"hydrostatic", mixture_ ? "mixture" : "fluid"}};
+        j["unresolved"] = {
+            {"drag", unresolved::drag_law_name(o.law)},
+            {"kernel_width_m", o.kernel_width * conv_.dx()},
+            {"kernel_width_cells", o.kernel_width},
+            {"void_fraction_clamp", {o.eps_min, o.eps_max}},
+            {"pressure_force", o.pressure_force},
+            {"viscous_force", o.viscous_force},
+            {"wall_correction",
+             {{"enabled", o.wall.enabled},
+              {"amplitude", o.wall.amplitude},
+              {"range_d", o.wall.range}}},
+            {"viscosity_clamped_cells_low", parallel::sum(std::int64_t(clamped_total_[0]))},
+            {"viscosity_clamped_cells_high", parallel::sum(std::int64_t(clamped_total_[1]))},
+            {"hydrostatic", mixture_ ? "mixture" : "fluid"}};
         j["lubrication"] = {{"enabled", false}};
+        // parallel/digest.hpp: equal across rank counts when the populations are, bit for bit
+        j["populations_digest"] =
+            fmt::format("{:016x}", parallel::sum_wrapping(parallel::populations_digest(
+                                       *fs_.fluid, fs_.block, fs_.decomposition.global())));
+        if (decomposed()) {
+            const auto& d = fs_.decomposition;
+            j["ranks"] = d.ranks();
+            j["ranks_grid"] = {d.grid()[0], d.grid()[1], d.grid()[2]};
+            j["halo"] = {
+                {"bytes_per_step", parallel::sum(double(halo_->bytes_sent_per_step()))},
+                {"seconds_per_step", parallel::sum(halo_->seconds()) / d.ranks() /
+                                         double(std::max<long long>(halo_->exchanges(), 1))}};
+        }
     }
 
     // Checkpoints: the fluid with its porous state (populations, ω, ε, K and the U of the last
@@ -178,7 +255,7 @@ class UnresolvedCoupler final : public Coupler {
     // The coupling itself keeps nothing from step to step (before_fluid rebuilds weights,
     // fields and drag); the void fraction is stored because the inlet velocity of injected
     // grains reads it between steps.
-    bool can_checkpoint() const override { return true; }
+    bool can_checkpoint() const override { return !decomposed(); }  // not on ranks yet
 
     void save_state(io::h5::Location& g) const override {
         auto f = g.create_group("fluid");
@@ -217,6 +294,41 @@ class UnresolvedCoupler final : public Coupler {
     }
 
   private:
+    bool decomposed() const { return fs_.decomposition.ranks() > 1; }
+
+    // On ranks: the populations' halo (as the fluid mode's, overlapped), the coupling's ghost
+    // planes of ρ and U (parallel::FieldHalo) and its exact completion of the kernel samples.
+    void decompose() {
+        auto& fl = *fs_.fluid;
+        const auto& d = fs_.decomposition;
+        const int me = parallel::rank();
+        halo_ = std::make_unique<parallel::HaloExchange<lbm::Fluid<double>>>(d, me, fl, true);
+        field_halo_ = std::make_unique<parallel::FieldHalo>(d, me);
+        unresolved::BlockPlace place;
+        place.global = d.global(), place.lo = fs_.block.lo, place.periodic = d.periodic();
+        const auto& g = d.global();
+        place.global_flags.assign(std::size_t(g[0]) * g[1] * g[2], 0);
+        const auto flags = fl.flags();
+        const auto& b = fs_.block;
+        std::size_t k = 0;
+        for (int z = 0; z < b.n[2]; ++z)
+            for (int y = 0; y < b.n[1]; ++y)
+                for (int x = 0; x < b.n[0]; ++x, ++k)
+                    place.global_flags[std::size_t(b.lo[0] + x) +
+                                       std::size_t(g[0]) *
+                                           (std::size_t(b.lo[1] + y) +
+                                            std::size_t(g[1]) * std::size_t(b.lo[2] + z))] =
+                        flags[k];
+        parallel::or_each(place.global_flags);
+        for (int f = 0; f < 6; ++f) place.halo[std::size_t(f)] = field_halo_->has(f);
+        const parallel::FieldHalo* h = field_halo_.get();
+        place.ghosts = [h](std::span<const double> v, int per_cell) {
+            return h->exchange(v, per_cell);
+        };
+        place.complete = [](std::span<double> v) { parallel::sum_disjoint(v); };
+        cpl_.set_block(std::move(place));
+    }
+
     static std::vector<double> flatten(const std::vector<Vec3>& v) {
         std::vector<double> out(3 * v.size());
         for (std::size_t i = 0; i < v.size(); ++i)
@@ -274,6 +386,8 @@ class UnresolvedCoupler final : public Coupler {
     unresolved::CaseOptions opt_;
     FluidSetup fs_;
     unresolved::Coupling cpl_;
+    std::unique_ptr<parallel::HaloExchange<lbm::Fluid<double>>> halo_;
+    std::unique_ptr<parallel::FieldHalo> field_halo_;
     WallDistance walls_;
     std::optional<rheology::LatticeMap> mud_;
     bool local_ = false;

@@ -295,6 +295,19 @@ void or_each(std::span<std::uint8_t> bits) {
 #endif
 }
 
+void sum_disjoint(std::span<double> values) {
+#if BRIDGELB_HAVE_MPI
+    if (g_mpi && size() > 1 && !values.empty()) {
+        if (values.size() > std::size_t(std::numeric_limits<int>::max()))
+            throw RunError("sum_disjoint: the list exceeds MPI's int count");
+        MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_DOUBLE, MPI_SUM,
+                      MPI_COMM_WORLD);
+    }
+#else
+    (void)values;
+#endif
+}
+
 double min(double v) {
     double m = v;
     for (double x : all_gather(v)) m = std::min(m, x);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "bridgelb/core/error.hpp"
@@ -32,15 +33,25 @@ void validate(const CouplingOptions& o) {
 
 Coupling::Coupling(CouplingOptions o) : o_(o) { validate(o_); }
 
+void Coupling::set_block(BlockPlace place) {
+    place_ = std::move(place);
+    decomposed_ = true;
+    ghost_flags_ = false;  // exchanged at the first step (the flags do not change)
+}
+
 namespace {
 // Central difference along axis a with periodic wrap, or one-sided at walls, solids and open
-// (velocity/pressure) faces.
+// (velocity/pressure) faces. On a block of a decomposed lattice a neighbour behind a halo face
+// is a ghost: index C + (its face's offset) + its place in the plane.
 constexpr std::int64_t kNoSlip = -1, kOpen = -2;
 struct Stencil {
     int n[3];
     std::array<bool, 3> per;
     std::array<bool, 6> open;
     std::span<const std::uint8_t> solid;
+    std::array<bool, 6> halo{};
+    std::array<std::int64_t, 7> ghost_at{};            // C + the planes before face f
+    const std::vector<double>* ghost_solid = nullptr;  // [6]
     std::int64_t lin(int x, int y, int z) const { return (std::int64_t(z) * n[1] + y) * n[0] + x; }
     // neighbour index along axis a, direction s; kNoSlip beyond a wall or in a solid, kOpen
     // beyond an open face
@@ -48,7 +59,13 @@ struct Stencil {
         int c[3] = {x, y, z};
         c[a] += s;
         if (c[a] < 0 || c[a] >= n[a]) {
-            if (open[2 * a + (s > 0 ? 1 : 0)]) return kOpen;
+            const int f = 2 * a + (s > 0 ? 1 : 0);
+            if (halo[std::size_t(f)]) {
+                const int u = a == 0 ? 1 : 0, v = a == 2 ? 1 : 2;
+                const std::int64_t k = std::int64_t(c[v]) * n[u] + c[u];
+                return ghost_solid[f][std::size_t(k)] != 0 ? kNoSlip : ghost_at[std::size_t(f)] + k;
+            }
+            if (open[std::size_t(f)]) return kOpen;
             if (!per[a]) return kNoSlip;
             c[a] = (c[a] + n[a]) % n[a];
         }
@@ -56,6 +73,9 @@ struct Stencil {
         return solid.empty() || !solid[l] ? l : kNoSlip;
     }
 };
+// The field values the per-grain arithmetic reads at each kernel cell: ε, ν, U (3), ∇ρ (3),
+// ∇²U (3); after the fluid step, U again (3).
+constexpr int kSamples = 11, kSamplesAfter = 3;
 }  // namespace
 
 std::array<bool, 3> periodic_axes(const lbm::Fluid<double>& fl) {
@@ -69,8 +89,21 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     if (!fl.porous()) fl.enable_porous();
     const std::size_t N = g.x.size();
     const std::int64_t C = fl.grid().interior_cells();
-    const auto per = periodic_axes(fl);
-    KernelDomain dom{fl.nx(), fl.ny(), fl.nz(), per, fl.flags()};
+    const int nl[3] = {fl.nx(), fl.ny(), fl.nz()};
+    // The whole lattice: the weights, their cells and the slabs are one rank's on every rank.
+    const std::array<int, 3> ng =
+        decomposed_ ? place_.global : std::array<int, 3>{nl[0], nl[1], nl[2]};
+    const std::array<int, 3> lo = decomposed_ ? place_.lo : std::array<int, 3>{0, 0, 0};
+    const auto per = decomposed_ ? place_.periodic : periodic_axes(fl);
+    KernelDomain dom{ng[0], ng[1], ng[2], per,
+                     decomposed_ ? std::span<const std::uint8_t>(place_.global_flags) : fl.flags()};
+    if (decomposed_ && !ghost_flags_) {
+        const auto flags = fl.flags();
+        std::vector<double> mine(flags.begin(), flags.end());
+        auto planes = place_.ghosts(mine, 1);
+        for (int f = 0; f < 6; ++f) ghost_solid_[f] = std::move(planes[std::size_t(f)]);
+        ghost_flags_ = true;
+    }
     // 1. weights: each grain's into its own slot (in parallel), then packed in grain order
     const int span_cells = int(std::ceil(o_.kernel_width)) + 2;
     const std::int64_t cap = std::int64_t(span_cells) * span_cells * span_cells;
@@ -103,11 +136,27 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
         }
         start_[N] = std::int64_t(w_.size());
     }
+    // Each entry's cell in this block (−1: another rank's); one rank: the cell itself.
+    const std::int64_t E = start_[N];
+    local_.resize(std::size_t(E));
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < E; ++k) {
+        std::int64_t c = w_[std::size_t(k)].cell;
+        if (decomposed_) {
+            const int x = int(c % ng[0]) - lo[0], y = int((c / ng[0]) % ng[1]) - lo[1],
+                      z = int(c / (std::int64_t(ng[0]) * ng[1])) - lo[2];
+            c = x >= 0 && x < nl[0] && y >= 0 && y < nl[1] && z >= 0 && z < nl[2]
+                    ? (std::int64_t(z) * nl[1] + y) * nl[0] + x
+                    : -1;
+        }
+        local_[std::size_t(k)] = c;
+    }
     // Scatters to cells run in parallel over z-slabs at least one kernel span thick: even slabs,
     // then odd ones, grains of a slab in index order. Slabs two apart touch disjoint cells, and
-    // every cell's sum order is fixed (not the thread count's), so results are deterministic.
+    // every cell's sum order is fixed (not the thread count's, nor the rank count's: the slabs
+    // are the whole lattice's), so results are deterministic.
     {
-        const int nz = fl.nz();
+        const int nz = ng[2];
         int nslab = nz / span_cells;
         if (nslab % 2) --nslab;  // even, so a periodic wrap never joins two slabs of one phase
         slab_start_.assign(std::size_t(std::max(nslab, 1)) + 1, 0);
@@ -139,7 +188,8 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     solid_frac_.assign(std::size_t(C), 0.0);
     by_slab([&](std::size_t i) {
         const double vp = std::numbers::pi / 6.0 * g.d[i] * g.d[i] * g.d[i];
-        for (auto k = start_[i]; k < start_[i + 1]; ++k) solid_frac_[w_[k].cell] += vp * w_[k].w;
+        for (auto k = start_[i]; k < start_[i + 1]; ++k)
+            if (const auto c = local_[std::size_t(k)]; c >= 0) solid_frac_[c] += vp * w_[k].w;
     });
     auto eps = fl.void_fraction();
 #pragma omp parallel for schedule(static)
@@ -153,15 +203,40 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
         const auto t = fl.face(lbm::Face(f)).type;
         open[f] = t == lbm::FaceType::velocity || t == lbm::FaceType::pressure;
     }
-    const Stencil st{{fl.nx(), fl.ny(), fl.nz()}, per, open, fl.flags()};
+    Stencil st{{nl[0], nl[1], nl[2]}, per, open, fl.flags()};
     const bool need_p = o_.pressure_force, need_v = o_.viscous_force;
     touched_.assign(std::size_t(C), 0);
-    for (const auto& wk : w_) touched_[wk.cell] = 1;
+    for (const auto c : local_)
+        if (c >= 0) touched_[std::size_t(c)] = 1;
     gradrho_.resize(3 * std::size_t(C)), lapu_.resize(3 * std::size_t(C));
     // ρ of the last step in one streaming pass (the stencil reads each cell up to seven times)
     if (need_p) rho_.resize(std::size_t(C)), fl.fill_density(rho_);
+    // Behind a halo face: the neighbour's plane of ρ and U (ghost index C + offset + place).
+    std::array<std::vector<double>, 6> ghost;
+    if (decomposed_ && (need_p || need_v)) {
+        field_.resize(4 * std::size_t(C));
+#pragma omp parallel for schedule(static)
+        for (std::int64_t c = 0; c < C; ++c) {
+            field_[4 * std::size_t(c)] = need_p ? rho_[std::size_t(c)] : 0.0;
+            for (int b = 0; b < 3; ++b) field_[4 * std::size_t(c) + 1 + b] = U[3 * c + b];
+        }
+        ghost = place_.ghosts(field_, 4);
+        st.halo = place_.halo;
+        st.ghost_solid = ghost_solid_;
+        std::int64_t at = C;
+        for (int f = 0; f < 6; ++f)
+            st.ghost_at[std::size_t(f)] = at, at += std::int64_t(ghost_solid_[f].size());
+    }
+    // ρ and U of a cell of the block or of a ghost
+    auto ghost_value = [&](std::int64_t k, int q) {
+        int f = 0;
+        while (k >= st.ghost_at[std::size_t(f) + 1] && f < 5) ++f;
+        return ghost[std::size_t(f)]
+                    [4 * std::size_t(k - st.ghost_at[std::size_t(f)]) + std::size_t(q)];
+    };
+    if (decomposed_) st.ghost_at[6] = std::numeric_limits<std::int64_t>::max();
     if (need_p || need_v) {
-        // Cells away from the box faces with fluid all round take the neighbours at fixed
+        // Cells away from the block's faces with fluid all round take the neighbours at fixed
         // offsets (the same arithmetic as the general path, so the same bits).
         const bool any_solid = fl.fluid_cells() != C;
         const std::uint8_t* flags = fl.flags().data();
@@ -194,7 +269,9 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
                     for (int a = 0; a < 3; ++a) {
                         const auto p = st.nb(x, y, z, a, +1), m = st.nb(x, y, z, a, -1);
                         if (need_p) {
-                            auto rho = [&](std::int64_t k) { return rho_[std::size_t(k)]; };
+                            auto rho = [&](std::int64_t k) {
+                                return k < C ? rho_[std::size_t(k)] : ghost_value(k, 0);
+                            };
                             if (p >= 0 && m >= 0) gr[a] = 0.5 * (rho(p) - rho(m));
                             else if (p >= 0) gr[a] = rho(p) - rho(l);
                             else if (m >= 0) gr[a] = rho(l) - rho(m);
@@ -204,7 +281,10 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
                                 // a wall/solid neighbour has U = 0 (no slip); an open face zero
                                 // normal gradient
                                 auto at = [&](std::int64_t k) {
-                                    return k >= 0 ? U[3 * k + b] : k == kOpen ? U[3 * l + b] : 0.0;
+                                    return k >= C       ? ghost_value(k, 1 + b)
+                                           : k >= 0     ? U[3 * k + b]
+                                           : k == kOpen ? U[3 * l + b]
+                                                        : 0.0;
                                 };
                                 lap[b] += at(p) + at(m) - 2.0 * U[3 * l + b];
                             }
@@ -214,6 +294,19 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     } else {
         std::fill(gradrho_.begin(), gradrho_.end(), 0.0), std::fill(lapu_.begin(), lapu_.end(), 0.0);
     }
+    // The fields at every kernel cell, from the rank holding it (zero elsewhere, so that the
+    // ranks' sum is that rank's value, bit for bit).
+    sample_.assign(std::size_t(E) * kSamples, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < E; ++k) {
+        const auto c = local_[std::size_t(k)];
+        if (c < 0) continue;
+        double* v = &sample_[std::size_t(k) * kSamples];
+        v[0] = eps[c], v[1] = fl.viscosity_at(c);
+        for (int a = 0; a < 3; ++a)
+            v[2 + a] = U[3 * c + a], v[5 + a] = gradrho_[3 * c + a], v[8 + a] = lapu_[3 * c + a];
+    }
+    if (decomposed_) place_.complete(sample_);
 
     // 3–4. per grain
     beta_.assign(N, 0.0), eps_i_.assign(N, 1.0), re_i_.assign(N, 0.0), wall_c_.assign(N, 1.0);
@@ -226,15 +319,15 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
         double e = 0, nu = 0;
         Vec3 u = Vec3::Zero(), gp = Vec3::Zero(), lu = Vec3::Zero();
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            const auto c = w_[k].cell;
+            const double* v = &sample_[std::size_t(k) * kSamples];
             const double wt = w_[k].w;
-            e += wt * eps[c];
-            nu += wt * fl.viscosity_at(c);
-            const double we = wt / eps[c];  // one division per entry, not one per component
+            e += wt * v[0];
+            nu += wt * v[1];
+            const double we = wt / v[0];  // one division per entry, not one per component
             for (int a = 0; a < 3; ++a) {
-                u[a] += we * U[3 * c + a];
-                gp[a] += wt * gradrho_[3 * c + a];
-                lu[a] += wt * lapu_[3 * c + a];
+                u[a] += we * v[2 + a];
+                gp[a] += wt * v[5 + a];
+                lu[a] += wt * v[8 + a];
             }
         }
         const double d = g.d[i], vp = std::numbers::pi / 6.0 * d * d * d;
@@ -271,7 +364,8 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     }
     by_slab([&](std::size_t i) {
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            const auto c = w_[k].cell;
+            const auto c = local_[std::size_t(k)];
+            if (c < 0) continue;  // another rank's cell
             const double wt = w_[k].w, wb = wt * beta_[i];
             K[c] += wb;
             for (int a = 0; a < 3; ++a) F[3 * c + a] += wb * vt_[i][a] - wt * fexp_[i][a];
@@ -296,14 +390,20 @@ Vec3 Coupling::fluid_exchange(const lbm::Fluid<double>& fl) const {
 void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) {
     const std::size_t N = force.size();
     const auto U = fl.porous_velocity();
-    const auto eps = fl.void_fraction();
+    // U of the step just made at every kernel cell, completed over the ranks as before it
+    const std::int64_t E = start_[N];
+    after_.assign(std::size_t(E) * kSamplesAfter, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < E; ++k)
+        if (const auto c = local_[std::size_t(k)]; c >= 0)
+            for (int a = 0; a < 3; ++a) after_[std::size_t(k) * kSamplesAfter + a] = U[3 * c + a];
+    if (decomposed_) place_.complete(after_);
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
         Vec3 u = Vec3::Zero();
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            const auto c = w_[k].cell;
-            const double we = w_[k].w / eps[c];
-            for (int a = 0; a < 3; ++a) u[a] += we * U[3 * c + a];
+            const double we = w_[k].w / sample_[std::size_t(k) * kSamples];  // ε
+            for (int a = 0; a < 3; ++a) u[a] += we * after_[std::size_t(k) * kSamplesAfter + a];
         }
         ub_i_[i] = u;
         fd_i_[i] = beta_[i] * (u - vt_[i]);
@@ -313,7 +413,7 @@ void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) 
     for (std::size_t i = 0; i < N; ++i) gx += force[i];
     grain_ex_ = gx;
 #ifndef NDEBUG
-    {
+    if (!decomposed_) {  // a block's fluid holds its cells' share only
         const Vec3 fx = fluid_exchange(fl);
         double scale = 0;
         for (std::size_t i = 0; i < N; ++i) scale += force[i].norm();

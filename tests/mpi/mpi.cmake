@@ -177,3 +177,28 @@ foreach(refusal
   set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endforeach()
+
+# The unresolved coupled mode on several ranks (docs/validation.md, "MPI: the unresolved mode"):
+# the fluid is cut into blocks as in the fluid mode, every rank holds every grain, and the
+# coupling's field samples at the kernel cells are completed over the ranks exactly, so a run
+# is the one-rank run bit for bit (tests/mpi/coupled_ranks.cmake: grains and populations
+# digests, the loss series and grains CSV byte for byte). Four 0.5 mm grains settling through
+# the cuts of a closed box (tests/mpi/unresolved_settling.toml, 288 steps, 0.7 s on one rank)
+# on 2 and 4 ranks with the automatic grids (1x1x2, 1x2x2) and on 2x2x1, 2x1x1.
+function(bridgelb_mpi_coupled_test name case configs files)
+  cmake_parse_arguments(M "" "" "SETS" ${ARGN})
+  string(REPLACE ";" "," sets "${M_SETS}")
+  add_test(NAME mpi.${name}
+           COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DCASE=${case} -DNAME=${name} -DCONFIGS=${configs} -DFILES=${files} -DSETS=${sets}
+                   -DWORKDIR=${MPI_WORK}/${name} -P ${MPI_DIR}/coupled_ranks.cmake)
+  set_tests_properties(mpi.${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+bridgelb_mpi_coupled_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 2,4,4:2x2x1,2:2x1x1
+                          unresolved_settling_grains.csv)
+# The mouth comparison's unresolved case (cases/mouth-comparison/unresolved.toml: the wellbore
+# crop with its fracture, Bouzidi walls, pressure faces, power-law mud, the pill and injection,
+# bridge detection; 0.1 s, 16 grains injected, a bridge at 59 ms), 2 and 4 ranks.
+bridgelb_mpi_coupled_test(mouth_unresolved ${CMAKE_SOURCE_DIR}/cases/mouth-comparison/unresolved.toml 2,4
+                          mouth_unresolved_loss.csv SETS output.vtk=false simulation.name=mouth_unresolved)

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,8 @@ class CoupledOutput {
     /// The closing lines on stdout.
     void verdict(const RunEnd& end, const Progress& progress) const;
 
-    ResumablePvd& pvd() { return pvd_; }
+    /// Rank 0's (the other ranks of a run on MPI ranks write nothing).
+    ResumablePvd& pvd() { return *pvd_; }
     /// The mud's temperature field, when the case has one: T in the fluid frames, its
     /// figures in the summary.
     void set_heat(const coupling::Heat* heat) { heat_ = heat; }
@@ -95,7 +97,8 @@ class CoupledOutput {
     Schedule fluid_out_, grains_out_, csv_out_;
     bool contacts_ = true;
     std::map<std::string, std::string> meta_;
-    ResumablePvd pvd_;
+    bool root_ = true;  // rank 0 (or the one rank): the rank that writes the files
+    std::optional<ResumablePvd> pvd_;
     std::ofstream csv_, grains_csv_;
     study::BridgeOptions bo_;
     double pair_gap_ = 0;

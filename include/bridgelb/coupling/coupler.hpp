@@ -56,6 +56,7 @@ struct CouplerInput {
     double d_max = 0;    ///< largest, m
     int substeps = 1;    ///< DEM substeps per fluid step
     WallDistance walls;  ///< the grains' walls (scene and wall faces); empty: none
+    std::array<int, 3> ranks_grid{0, 0, 0};  ///< --ranks-grid on MPI ranks; {0, 0, 0}: automatic
 };
 
 /// Per grain id, the fluid part of the last step's velocity change, linear and angular

@@ -44,6 +44,11 @@ double sum(double v);
 std::int64_t sum(std::int64_t v);
 /// Element-wise bitwise or over the ranks, in place (MPI_Allreduce, MPI_BOR: exact).
 void or_each(std::span<std::uint8_t> bits);
+/// Element-wise sum over the ranks, in place (MPI_Allreduce, MPI_SUM), for arrays in which
+/// each element is nonzero on one rank at most: x + 0 = x, so the result is that rank's value
+/// bit for bit, whatever order MPI adds in (a −0 comes back +0). The unresolved coupling's
+/// samples of the fields at the kernel cells, each cell held by one rank.
+void sum_disjoint(std::span<double> values);
 /// Σ modulo 2⁶⁴ (exact, order-free).
 std::uint64_t sum_wrapping(std::uint64_t v);
 /// Every rank's bytes gathered on rank 0, by rank (MPI_Gatherv); the other ranks get an empty

@@ -20,8 +20,15 @@
 // gets f_d,i = Σ_c W_ic β'_i (U_c/ε_c − ṽ_i) = β'_i (ū_i − ṽ_i): summed over grains this is
 // exactly minus the drag the fluid received, so what the grains gain the fluid loses, to
 // round-off (checked each step in debug builds, and by tests).
+//
+// On a lattice decomposed over ranks (set_block) every rank holds every grain and computes the
+// same kernel weights over the whole lattice; each samples the fields at the kernel cells of
+// its own block, the samples are completed over the ranks (each cell's on one rank: an exact
+// sum), and every rank then runs the per-grain arithmetic of one rank on the same values, so
+// the loads are those of one rank, bit for bit. Each rank spreads into its own cells only.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -58,10 +65,28 @@ struct GrainsView {
 /// Periodic axes of a fluid (both faces of the axis periodic).
 std::array<bool, 3> periodic_axes(const lbm::Fluid<double>& fl);
 
+/// The fluid's block in a lattice decomposed over ranks, and the two exchanges the coupling
+/// needs of the ranks (app/coupling code wires them to parallel/; no MPI here).
+struct BlockPlace {
+    std::array<int, 3> global{0, 0, 0};                 ///< the whole lattice, cells
+    std::array<int, 3> lo{0, 0, 0};                     ///< global index of the block's first cell
+    std::array<bool, 3> periodic{false, false, false};  ///< the whole lattice's periodic axes
+    std::vector<std::uint8_t> global_flags;  ///< every cell's flag (x fastest; ≠ 0 solid)
+    std::array<bool, 6> halo{};              ///< faces with a neighbour block behind them
+    /// The neighbours' planes behind each halo face of per-cell values (block cells ×
+    /// per_cell, x fastest; plane cells in the order of the two other axes, lower fastest).
+    std::function<std::array<std::vector<double>, 6>(std::span<const double>, int)> ghosts;
+    /// Σ over the ranks in place, each element nonzero on one rank at most (exact).
+    std::function<void(std::span<double>)> complete;
+};
+
 class Coupling {
 public:
     explicit Coupling(CouplingOptions o = {});
     const CouplingOptions& options() const { return o_; }
+    /// The fluid passed to before_fluid/after_fluid is this block of a decomposed lattice
+    /// (grain positions stay in the whole lattice's cells).
+    void set_block(BlockPlace place);
 
     /// Steps 1–5 above, on the fluid's porous formulation (enabled here if it is not yet):
     /// writes its void fraction, drag coefficient and force field. grad_p_mean is the imposed
@@ -75,7 +100,8 @@ public:
 
     // Diagnostics of the last exchange (lattice units).
     /// Σ_c of the coupling forces on the fluid in the last step, computed on demand from the
-    /// fluid's fields (one pass over the box: a diagnostic, not part of the step).
+    /// fluid's fields (one pass over the box: a diagnostic, not part of the step; on a block,
+    /// its cells' share).
     Vec3 fluid_exchange(const lbm::Fluid<double>& fl) const;
     Vec3 grain_exchange() const { return grain_ex_; }   ///< Σ_i of the forces on the grains
     const std::vector<double>& grain_eps() const { return eps_i_; }
@@ -87,7 +113,15 @@ public:
   private:
     CouplingOptions o_;
     std::vector<Weight> w_;
+    std::vector<std::int64_t> local_;  // per entry: the cell in this block, or −1
+    std::vector<double> sample_;       // per entry: the fields at its cell before the step
+    std::vector<double> after_;        // per entry: U at its cell after the step
+    std::vector<double> field_;        // ρ and U per cell, packed for the ghost planes
+    bool ghost_flags_ = false;
     std::vector<std::int64_t> start_;
+    bool decomposed_ = false;
+    BlockPlace place_;
+    std::vector<double> ghost_solid_[6];  // the ghost planes' flags (1: solid)
     std::vector<Weight> slot_;   // per-grain scratch of the parallel weight build
     std::vector<int> count_;
     std::vector<std::uint8_t> touched_;  // cells under some kernel this step

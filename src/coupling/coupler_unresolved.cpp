@@ -77,6 +77,7 @@ class UnresolvedCoupler final : public Coupler {
     }
 
     std::array<long long, 2> fluid_step() override {
+        ++steps_;
         const auto clamp = step_mud(*fs_.fluid, mud_, local_);
         clamped_total_[0] += clamp[0], clamped_total_[1] += clamp[1];
         return clamp;
@@ -247,6 +248,12 @@ class UnresolvedCoupler final : public Coupler {
                 {"bytes_per_step", parallel::sum(double(halo_->bytes_sent_per_step()))},
                 {"seconds_per_step", parallel::sum(halo_->seconds()) / d.ranks() /
                                          double(std::max<long long>(halo_->exchanges(), 1))}};
+            // the coupling's exchanges: the ghost planes of ρ and U, and the samples completed
+            // at the kernel cells (the array every rank contributes to the sum)
+            const double n = double(std::max<long long>(steps_, 1));
+            j["coupling_exchange"] = {
+                {"seconds_per_step", parallel::sum(exchange_s_) / d.ranks() / n},
+                {"sample_bytes_per_step", exchange_bytes_ / n}};
         }
     }
 
@@ -306,6 +313,8 @@ class UnresolvedCoupler final : public Coupler {
         field_halo_ = std::make_unique<parallel::FieldHalo>(d, me);
         unresolved::BlockPlace place;
         place.global = d.global(), place.lo = fs_.block.lo, place.periodic = d.periodic();
+        place.rank = me;
+        for (int a = 0; a < 3; ++a) place.cuts[std::size_t(a)] = d.cuts(a);
         const auto& g = d.global();
         place.global_flags.assign(std::size_t(g[0]) * g[1] * g[2], 0);
         const auto flags = fl.flags();
@@ -321,11 +330,17 @@ class UnresolvedCoupler final : public Coupler {
                         flags[k];
         parallel::or_each(place.global_flags);
         for (int f = 0; f < 6; ++f) place.halo[std::size_t(f)] = field_halo_->has(f);
+        // timed: the summary's coupling_exchange (seconds and bytes per step)
         const parallel::FieldHalo* h = field_halo_.get();
-        place.ghosts = [h](std::span<const double> v, int per_cell) {
+        place.ghosts = [h, this](std::span<const double> v, int per_cell) {
+            ScopedTimer t(&exchange_s_);
             return h->exchange(v, per_cell);
         };
-        place.complete = [](std::span<double> v) { parallel::sum_disjoint(v); };
+        place.complete = [this](std::span<double> v) {
+            ScopedTimer t(&exchange_s_);
+            exchange_bytes_ += 8.0 * double(v.size());
+            parallel::sum_disjoint(v);
+        };
         cpl_.set_block(std::move(place));
     }
 
@@ -388,6 +403,8 @@ class UnresolvedCoupler final : public Coupler {
     unresolved::Coupling cpl_;
     std::unique_ptr<parallel::HaloExchange<lbm::Fluid<double>>> halo_;
     std::unique_ptr<parallel::FieldHalo> field_halo_;
+    double exchange_s_ = 0, exchange_bytes_ = 0;  // the coupling's ghost planes and samples
+    long long steps_ = 0;
     WallDistance walls_;
     std::optional<rheology::LatticeMap> mud_;
     bool local_ = false;

@@ -78,6 +78,41 @@ struct Stencil {
 constexpr int kSamples = 11, kSamplesAfter = 3;
 }  // namespace
 
+void Coupling::sort_grains(std::size_t N) {
+    // Which rank sums each grain: the one whose block holds all its cells, or none (it
+    // straddles blocks: sampled). Every rank finds the same answer from the cuts.
+    home_.assign(N, kMine);
+    sample_at_.assign(N + 1, 0);
+    if (!decomposed_) return;
+    const auto& g = place_.global;
+    const auto& cuts = place_.cuts;
+    const int A = int(cuts[0].size()) - 1, B = int(cuts[1].size()) - 1;  // grid A×B×C
+    auto slab = [&](int axis, int x) {
+        const auto& c = cuts[std::size_t(axis)];
+        return int(std::upper_bound(c.begin() + 1, c.end() - 1, x) - (c.begin() + 1));
+    };
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        int home = -1;
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+            const std::int64_t c = w_[std::size_t(k)].cell;
+            const int x = int(c % g[0]), y = int((c / g[0]) % g[1]),
+                      z = int(c / (std::int64_t(g[0]) * g[1]));
+            const int r = slab(0, x) + A * (slab(1, y) + B * slab(2, z));
+            if (k == start_[i])
+                home = r;
+            else if (r != home) {
+                home = -1;
+                break;
+            }
+        }
+        home_[i] = home < 0 ? kStraddles : home == place_.rank ? kMine : kOther;
+    }
+    for (std::size_t i = 0; i < N; ++i)
+        sample_at_[i + 1] =
+            sample_at_[i] + (home_[i] == kStraddles ? start_[i + 1] - start_[i] : 0);
+}
+
 std::array<bool, 3> periodic_axes(const lbm::Fluid<double>& fl) {
     std::array<bool, 3> per{};
     for (int a = 0; a < 3; ++a) per[a] = fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic;
@@ -294,32 +329,25 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     } else {
         std::fill(gradrho_.begin(), gradrho_.end(), 0.0), std::fill(lapu_.begin(), lapu_.end(), 0.0);
     }
-    // The fields at every kernel cell, from the rank holding it (zero elsewhere, so that the
-    // ranks' sum is that rank's value, bit for bit).
-    sample_.assign(std::size_t(E) * kSamples, 0.0);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < E; ++k) {
-        const auto c = local_[std::size_t(k)];
-        if (c < 0) continue;
-        double* v = &sample_[std::size_t(k) * kSamples];
+    // The per-grain sums over the kernel cells (ε, ν, u = Σ W U/ε, ∇ρ, ∇²U). A grain whose
+    // cells lie in one block is summed by that block's rank from its fields; a grain straddling
+    // blocks from samples of the fields at its cells, each taken by the rank holding the cell.
+    // Both go to the other ranks in one exact sum (each value nonzero on one rank), so every
+    // rank holds every grain's sums, in one rank's order and bits.
+    sort_grains(N);
+    const std::size_t S = std::size_t(sample_at_[N]);
+    sums_.assign((N + S) * kSamples, 0.0);
+    auto fields_at = [&](std::int64_t c, double* v) {
         v[0] = eps[c], v[1] = fl.viscosity_at(c);
         for (int a = 0; a < 3; ++a)
             v[2 + a] = U[3 * c + a], v[5 + a] = gradrho_[3 * c + a], v[8 + a] = lapu_[3 * c + a];
-    }
-    if (decomposed_) place_.complete(sample_);
-
-    // 3–4. per grain
-    beta_.assign(N, 0.0), eps_i_.assign(N, 1.0), re_i_.assign(N, 0.0), wall_c_.assign(N, 1.0);
-    const bool wall = o_.wall.enabled && g.wall_gap.size() == N;
-    vt_.assign(N, Vec3::Zero()), fexp_.assign(N, Vec3::Zero());
-    ub_i_.assign(N, Vec3::Zero()), fd_i_.assign(N, Vec3::Zero());
-    const double cs2 = 1.0 / 3.0;
-#pragma omp parallel for schedule(static) if (N > 256)
-    for (std::size_t i = 0; i < N; ++i) {
-        double e = 0, nu = 0;
+    };
+    // the sums of grain i, entry k's fields from at(k, v)
+    auto sum_grain = [&](std::size_t i, auto&& at, double* out) {
+        double e = 0, nu = 0, v[kSamples];
         Vec3 u = Vec3::Zero(), gp = Vec3::Zero(), lu = Vec3::Zero();
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            const double* v = &sample_[std::size_t(k) * kSamples];
+            at(k, v);
             const double wt = w_[k].w;
             e += wt * v[0];
             nu += wt * v[1];
@@ -330,6 +358,43 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
                 lu[a] += wt * v[8 + a];
             }
         }
+        out[0] = e, out[1] = nu;
+        for (int a = 0; a < 3; ++a) out[2 + a] = u[a], out[5 + a] = gp[a], out[8 + a] = lu[a];
+    };
+    double* const samples = sums_.data() + N * kSamples;
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        if (home_[i] == kMine)
+            sum_grain(
+                i, [&](std::int64_t k, double* v) { fields_at(local_[std::size_t(k)], v); },
+                &sums_[i * kSamples]);
+        else if (home_[i] == kStraddles)
+            for (auto k = start_[i]; k < start_[i + 1]; ++k)
+                if (const auto c = local_[std::size_t(k)]; c >= 0)
+                    fields_at(c, samples + (sample_at_[i] + k - start_[i]) * kSamples);
+    }
+    if (decomposed_) place_.complete(sums_);
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i)
+        if (home_[i] == kStraddles)
+            sum_grain(
+                i,
+                [&](std::int64_t k, double* v) {
+                    std::copy_n(samples + (sample_at_[i] + k - start_[i]) * kSamples, kSamples, v);
+                },
+                &sums_[i * kSamples]);
+
+    // 3–4. per grain
+    beta_.assign(N, 0.0), eps_i_.assign(N, 1.0), re_i_.assign(N, 0.0), wall_c_.assign(N, 1.0);
+    const bool wall = o_.wall.enabled && g.wall_gap.size() == N;
+    vt_.assign(N, Vec3::Zero()), fexp_.assign(N, Vec3::Zero());
+    ub_i_.assign(N, Vec3::Zero()), fd_i_.assign(N, Vec3::Zero());
+    const double cs2 = 1.0 / 3.0;
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        const double* v = &sums_[i * kSamples];
+        const double e = v[0], nu = v[1];
+        const Vec3 u(v[2], v[3], v[4]), gp(v[5], v[6], v[7]), lu(v[8], v[9], v[10]);
         const double d = g.d[i], vp = std::numbers::pi / 6.0 * d * d * d;
         Vec3 f = Vec3::Zero();
         if (o_.pressure_force) f -= vp * (cs2 * gp + grad_p_mean);
@@ -390,21 +455,49 @@ Vec3 Coupling::fluid_exchange(const lbm::Fluid<double>& fl) const {
 void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) {
     const std::size_t N = force.size();
     const auto U = fl.porous_velocity();
-    // U of the step just made at every kernel cell, completed over the ranks as before it
-    const std::int64_t E = start_[N];
-    after_.assign(std::size_t(E) * kSamplesAfter, 0.0);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < E; ++k)
-        if (const auto c = local_[std::size_t(k)]; c >= 0)
-            for (int a = 0; a < 3; ++a) after_[std::size_t(k) * kSamplesAfter + a] = U[3 * c + a];
+    // u = Σ W U/ε of the step just made, per grain, summed and completed as before it
+    const std::size_t S = std::size_t(sample_at_[N]);
+    after_.assign((N + S) * kSamplesAfter, 0.0);
+    double* const samples = after_.data() + N * kSamplesAfter;
+    const double* const eps_samples = sums_.data() + N * kSamples;  // ε before the step
+    auto sum_grain = [&](std::size_t i, auto&& at) {
+        Vec3 u = Vec3::Zero();
+        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+            double e, v[3];
+            at(k, e, v);
+            const double we = w_[k].w / e;
+            for (int a = 0; a < 3; ++a) u[a] += we * v[a];
+        }
+        return u;
+    };
+    const auto eps = fl.void_fraction();
+#pragma omp parallel for schedule(static) if (N > 256)
+    for (std::size_t i = 0; i < N; ++i) {
+        if (home_[i] == kMine) {
+            const Vec3 u = sum_grain(i, [&](std::int64_t k, double& e, double* v) {
+                const auto c = local_[std::size_t(k)];
+                e = eps[c];
+                for (int a = 0; a < 3; ++a) v[a] = U[3 * c + a];
+            });
+            for (int a = 0; a < 3; ++a) after_[i * kSamplesAfter + std::size_t(a)] = u[a];
+        } else if (home_[i] == kStraddles) {
+            for (auto k = start_[i]; k < start_[i + 1]; ++k)
+                if (const auto c = local_[std::size_t(k)]; c >= 0)
+                    for (int a = 0; a < 3; ++a)
+                        samples[(sample_at_[i] + k - start_[i]) * kSamplesAfter + a] = U[3 * c + a];
+        }
+    }
     if (decomposed_) place_.complete(after_);
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
-        Vec3 u = Vec3::Zero();
-        for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            const double we = w_[k].w / sample_[std::size_t(k) * kSamples];  // ε
-            for (int a = 0; a < 3; ++a) u[a] += we * after_[std::size_t(k) * kSamplesAfter + a];
-        }
+        Vec3 u(after_[i * kSamplesAfter], after_[i * kSamplesAfter + 1],
+               after_[i * kSamplesAfter + 2]);
+        if (home_[i] == kStraddles)
+            u = sum_grain(i, [&](std::int64_t k, double& e, double* v) {
+                const std::size_t at = std::size_t(sample_at_[i] + k - start_[i]);
+                e = eps_samples[at * kSamples];
+                for (int a = 0; a < 3; ++a) v[a] = samples[at * kSamplesAfter + std::size_t(a)];
+            });
         ub_i_[i] = u;
         fd_i_[i] = beta_[i] * (u - vt_[i]);
         force[i] = fd_i_[i] + fexp_[i];

@@ -202,3 +202,25 @@ bridgelb_mpi_coupled_test(unresolved_settling ${MPI_DIR}/unresolved_settling.tom
 # bridge detection; 0.1 s, 16 grains injected, a bridge at 59 ms), 2 and 4 ranks.
 bridgelb_mpi_coupled_test(mouth_unresolved ${CMAKE_SOURCE_DIR}/cases/mouth-comparison/unresolved.toml 2,4
                           mouth_unresolved_loss.csv SETS output.vtk=false simulation.name=mouth_unresolved)
+# A pour into a fracture (tests/mpi/unresolved_pour.toml: the wellbore crop, 1.5 mm aperture,
+# 0.5-0.8 mm grains, 150 in the pill and 160 injected, a bridge at 48 ms; 640 steps, 3 s on one
+# rank): injected counts, the loss series (Q, Q/Q0, regions, bridges) and the end state bitwise
+# one rank's on 2 and 4 ranks and on 2x2x1.
+bridgelb_mpi_coupled_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4,4:2x2x1 unresolved_pour_loss.csv)
+
+# What the unresolved mode does not carry to ranks yet is refused there, naming the key.
+foreach(refusal
+    "unresolved_vtk|--set,output.vtk=true|output.vtk.*is not carried to MPI ranks in simulation.mode = \"unresolved\" yet"
+    "unresolved_thermal|--set,thermal.enabled=true|thermal.enabled.*is not carried to MPI ranks"
+    "unresolved_checkpoint|--set,checkpoint.every_steps=100|checkpoint.every_steps.*is not carried to MPI ranks")
+  string(REPLACE "|" ";" r "${refusal}")
+  list(GET r 0 what)
+  list(GET r 1 args)
+  list(GET r 2 expect)
+  string(REPLACE "," ";" args "${args}")
+  add_test(NAME mpi.refuses_${what}
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run
+                   ${MPI_DIR}/unresolved_settling.toml ${args} --out ${MPI_WORK}/refuses_${what} --quiet)
+  set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+endforeach()

@@ -73,6 +73,10 @@ struct BlockPlace {
     std::array<bool, 3> periodic{false, false, false};  ///< the whole lattice's periodic axes
     std::vector<std::uint8_t> global_flags;  ///< every cell's flag (x fastest; ≠ 0 solid)
     std::array<bool, 6> halo{};              ///< faces with a neighbour block behind them
+    int rank = 0;                            ///< this block's rank
+    /// Slab boundaries of each axis (parallel::Decomposition::cuts): rank a + A (b + B c)
+    /// holds slabs a, b, c.
+    std::array<std::vector<int>, 3> cuts;
     /// The neighbours' planes behind each halo face of per-cell values (block cells ×
     /// per_cell, x fastest; plane cells in the order of the two other axes, lower fastest).
     std::function<std::array<std::vector<double>, 6>(std::span<const double>, int)> ghosts;
@@ -114,8 +118,14 @@ public:
     CouplingOptions o_;
     std::vector<Weight> w_;
     std::vector<std::int64_t> local_;  // per entry: the cell in this block, or −1
-    std::vector<double> sample_;       // per entry: the fields at its cell before the step
-    std::vector<double> after_;        // per entry: U at its cell after the step
+    // Per grain, who sums its kernel cells: this rank (its block holds them all), another
+    // rank, or all ranks from samples (it straddles blocks); sort_grains.
+    static constexpr std::uint8_t kMine = 0, kOther = 1, kStraddles = 2;
+    void sort_grains(std::size_t n);
+    std::vector<std::uint8_t> home_;
+    std::vector<std::int64_t> sample_at_;  // per grain: its first sample (straddling grains)
+    std::vector<double> sums_;             // per grain the sums before the step, then the samples
+    std::vector<double> after_;            // per grain u after the step, then the samples
     std::vector<double> field_;        // ρ and U per cell, packed for the ghost planes
     bool ghost_flags_ = false;
     std::vector<std::int64_t> start_;

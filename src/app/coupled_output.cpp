@@ -176,8 +176,17 @@ void CoupledOutput::write_all() {
 void CoupledOutput::write_fluid() {
     fluid_out_.last = st_.step;
     meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
+    // On MPI ranks each rank writes its block as a piece (NAME_fluid_STEP_pRANK.vti, global
+    // extents) and rank 0 the .pvti that joins them, which the series lists (as the fluid mode).
+    const parallel::Decomposition* dec = coupler_.decomposition();
+    const int me = parallel::rank();
     io::ImageData img;
     img.nx = s_.nx, img.ny = s_.ny, img.nz = s_.nz;
+    if (dec) {
+        const auto b = dec->block(me);
+        img.nx = b.n[0], img.ny = b.n[1], img.nz = b.n[2];
+        for (int a = 0; a < 3; ++a) img.first[a] = b.lo[std::size_t(a)];
+    }
     for (int i = 0; i < 3; ++i) img.origin[i] = s_.origin[i];
     img.spacing = conv_.dx();
     coupler_.fill_frame(dem_, img);
@@ -185,10 +194,30 @@ void CoupledOutput::write_fluid() {
     img.metadata = meta_;
     img.metadata["dx [m]"] = fmt::format("{:.9g}", conv_.dx());
     img.metadata["dt [s]"] = fmt::format("{:.9g}", conv_.dt());
-    const std::string file = fmt::format("{}_fluid_{:08d}.vti", name_, st_.step);
-    if (!root_) return;
-    io::write_vti(opt_.out_dir + "/" + file, img);
-    pvd_->add(st_.time, file, 0);
+    std::string file = fmt::format("{}_fluid_{:08d}.vti", name_, st_.step);
+    if (dec) {
+        auto piece = [&](int r) {
+            return fmt::format("{}_fluid_{:08d}_p{}.vti", name_, st_.step, r);
+        };
+        io::write_vti(opt_.out_dir + "/" + piece(me), img);
+        parallel::barrier();  // the pieces exist before the index names them
+        file = fmt::format("{}_fluid_{:08d}.pvti", name_, st_.step);
+        if (root_) {
+            std::vector<io::ImagePiece> pieces;
+            for (int r = 0; r < dec->ranks(); ++r) {
+                const auto b = dec->block(r);
+                io::ImagePiece p;
+                p.file = piece(r);
+                for (int a = 0; a < 3; ++a)
+                    p.first[a] = b.lo[std::size_t(a)], p.n[a] = b.n[std::size_t(a)];
+                pieces.push_back(p);
+            }
+            io::write_pvti(opt_.out_dir + "/" + file, img, s_.nx, s_.ny, s_.nz, pieces);
+        }
+    } else {
+        io::write_vti(opt_.out_dir + "/" + file, img);
+    }
+    if (root_) pvd_->add(st_.time, file, 0);
 }
 
 void CoupledOutput::write_grains() {

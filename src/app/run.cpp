@@ -80,10 +80,6 @@ void refuse_unresolved_on_ranks(const config::Case& c, const RunOptions& opt) {
     if (c.flag("thermal.enabled"))
         c.fail("thermal.enabled",
                "the mud's temperature " + why + ": set thermal.enabled = false or run on one rank");
-    if (c.flag("output.vtk"))
-        c.fail("output.vtk", "the fluid's VTK frames: writing them " + why +
-                                 ": set output.vtk = false (the grain frames, CSV monitors and "
-                                 "summary are written) or run on one rank");
     if (c.integer("checkpoint.every_steps") > 0)
         c.fail("checkpoint.every_steps",
                "a checkpoint " + why + ": set checkpoint.every_steps = 0 or run on one rank");

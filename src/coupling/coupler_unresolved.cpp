@@ -196,6 +196,10 @@ class UnresolvedCoupler final : public Coupler {
 
     // On ranks (collective): every rank gets the whole lattice's, each block placed by its
     // rank (an exact sum and an or: every cell is one rank's).
+    const parallel::Decomposition* decomposition() const override {
+        return decomposed() ? &fs_.decomposition : nullptr;
+    }
+
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
         if (!decomposed()) return fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);

@@ -210,7 +210,6 @@ bridgelb_mpi_coupled_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4,4:
 
 # What the unresolved mode does not carry to ranks yet is refused there, naming the key.
 foreach(refusal
-    "unresolved_vtk|--set,output.vtk=true|output.vtk.*is not carried to MPI ranks in simulation.mode = \"unresolved\" yet"
     "unresolved_thermal|--set,thermal.enabled=true|thermal.enabled.*is not carried to MPI ranks"
     "unresolved_checkpoint|--set,checkpoint.every_steps=100|checkpoint.every_steps.*is not carried to MPI ranks")
   string(REPLACE "|" ";" r "${refusal}")
@@ -224,3 +223,8 @@ foreach(refusal
   set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endforeach()
+# The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
+add_test(NAME mpi.unresolved_frames
+         COMMAND sh -c "rm -rf ${MPI_WORK}/unresolved_frames && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_settling.toml --set output.vtk=true --set output.interval=0.06 --out ${MPI_WORK}/unresolved_frames --quiet > /dev/null && cd ${MPI_WORK}/unresolved_frames && ls unresolved_settling_fluid_00000288_p0.vti unresolved_settling_fluid_00000288_p1.vti && grep -c '<Piece ' unresolved_settling_fluid_00000288.pvti && grep -c 'fluid_[0-9]*.pvti' unresolved_settling.pvd")
+set_tests_properties(mpi.unresolved_frames PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "_p1.vti\n2\n3\n"
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")

@@ -39,6 +39,7 @@
 #include "bridgelb/io/hdf5.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/lbm/fluid.hpp"
+#include "bridgelb/parallel/decomposition.hpp"
 #include "bridgelb/units/converter.hpp"
 
 namespace bridgelb::coupling {
@@ -170,6 +171,9 @@ class Coupler {
     /// cell, laid out as lbm::Fluid::fill_density: the study's pressure drop across the fracture.
     virtual void fill_pressure(std::vector<double>& pressure,
                                std::vector<std::uint8_t>& flags) const = 0;
+    /// The blocks of the coupler's fluid over MPI ranks (null: the whole lattice on this rank):
+    /// fill_frame then fills this rank's block, which the output writes as one piece.
+    virtual const parallel::Decomposition* decomposition() const { return nullptr; }
     /// Mode-specific entries of the run's JSON summary (coupling parameters, clamp counts,
     /// the "lubrication" entry).
     virtual void summarise(nlohmann::json& summary) const { (void)summary; }

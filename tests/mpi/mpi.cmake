@@ -197,6 +197,9 @@ function(bridgelb_mpi_coupled_test name case configs files)
 endfunction()
 bridgelb_mpi_coupled_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 2,4,4:2x2x1,2:2x1x1
                           unresolved_settling_grains.csv)
+# The same with periodic x and y, the grains' kernels wrapping round seams split between ranks.
+bridgelb_mpi_coupled_test(unresolved_settling_periodic ${MPI_DIR}/unresolved_settling_periodic.toml
+                          2:2x1x1,4:2x2x1 unresolved_settling_periodic_grains.csv)
 # The mouth comparison's unresolved case (cases/mouth-comparison/unresolved.toml: the wellbore
 # crop with its fracture, Bouzidi walls, pressure faces, power-law mud, the pill and injection,
 # bridge detection; 0.1 s, 16 grains injected, a bridge at 59 ms), 2 and 4 ranks.

@@ -120,7 +120,10 @@ int main(int argc, char** argv) {
         "compare-drag",
         "a-priori drag test: resolved against unresolved forces on frozen random configurations");
     validation::closure::StudyOptions co;
-    cdrag->add_option("--kind", co.kind, "suspension (periodic) | slot (walls at z = 0 and h)")
+    cdrag
+        ->add_option("--kind", co.kind,
+                     "suspension (periodic, random addition, phi <= 0.35) | packing (periodic, "
+                     "collective rearrangement, phi 0.2-0.6) | slot (walls at z = 0 and h)")
         ->capture_default_str();
     cdrag->add_option("--phi", co.phi, "solid fractions (comma-separated)")
         ->delimiter(',')
@@ -134,13 +137,21 @@ int main(int argc, char** argv) {
         ->add_option("--configs", co.configs,
                      "configurations (seeds 1..N) per solid fraction and d/h")
         ->capture_default_str();
+    cdrag->add_option("--first-seed", co.first_seed, "seed of the first configuration")
+        ->capture_default_str();
     cdrag
-        ->add_option("--resolved", co.resolved,
-                     "resolved lattices, cells per d/3 (2 → 6 cells per d); the finest "
-                     "is the reference")
+        ->add_option("--base-per-d", co.base_per_d,
+                     "base lengths per grain diameter: --resolved and --dx count in d/B, and a "
+                     "slot's aperture is a whole number of them (9 for d/h = 0.9)")
+        ->capture_default_str();
+    cdrag
+        ->add_option(
+            "--resolved", co.resolved,
+            "resolved lattices, cells per base length d/B (B = 3: 2 → 6 cells per d); the finest "
+            "is the reference")
         ->delimiter(',')
         ->capture_default_str();
-    cdrag->add_option("--dx", co.dx, "unresolved dx in d/3 (3 → dx = d)")
+    cdrag->add_option("--dx", co.dx, "unresolved dx in base lengths d/B (B = 3: 3 → dx = d)")
         ->delimiter(',')
         ->capture_default_str();
     cdrag->add_option("--width", co.widths, "unresolved kernel widths, cells")
@@ -211,8 +222,9 @@ int main(int argc, char** argv) {
             const bool mouth =
                 !mo.resolved_case.empty() || !mo.unresolved_case.empty() || !mo.grains_csv.empty();
             const std::vector<std::string> study_only{
-                "--kind", "--phi",   "--d-over-h", "--grains", "--configs", "--resolved",
-                "--dx",   "--width", "--law",      "--re",     "--gap"};
+                "--kind",       "--phi",        "--d-over-h", "--grains", "--configs",
+                "--first-seed", "--base-per-d", "--resolved", "--dx",     "--width",
+                "--law",        "--re",         "--gap"};
             const std::vector<std::string> mouth_only{
                 "--time",   "--set",       "--unresolved-set", "--hold-time",
                 "--window", "--tolerance", "--resolved-from"};

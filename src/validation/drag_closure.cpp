@@ -163,6 +163,74 @@ FrozenConfig random_suspension(int n, double phi, std::uint64_t seed, double gap
     return c;
 }
 
+FrozenConfig random_packing(int n, double phi, std::uint64_t seed, double gap, int base_per_d,
+                            int edge_multiple) {
+    if (n < 1) throw InputError(fmt::format("random packing: n = {} grains; give at least 1", n));
+    if (!(phi >= 0.2 && phi <= 0.6))
+        throw InputError(fmt::format(
+            "random packing: solid fraction {} is outside [0.2, 0.6]; below 0.2 use a suspension "
+            "(random addition), above 0.6 equal spheres approach random close packing (0.64)",
+            phi));
+    if (!(gap >= 0 && gap < 0.5))
+        throw InputError(fmt::format("random packing: gap {} d is outside [0, 0.5)", gap));
+    FrozenConfig c;
+    c.kind = "packing", c.base_per_d = base_per_d;
+    const double edge_d = std::cbrt(n * pi / 6 / phi);
+    const int edge_b = round_up(int(std::ceil(edge_d * base_per_d)), edge_multiple);
+    c.box_b = {edge_b, edge_b, edge_b};
+    const auto L = c.box();
+    const int count = grains_for(n, phi, L[0] * L[1] * L[2]);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    for (int i = 0; i < count; ++i) {
+        c.x.push_back({L[0] * u01(rng), L[1] * u01(rng), L[2] * u01(rng)});
+        c.d.push_back(1.0);
+    }
+    // Collective rearrangement: each sweep pushes every overlapping pair (minimum image) apart
+    // by half its overlap each, in a fixed pair order (so a seed gives one packing); the
+    // diameter grows by 1 % whenever a sweep finds no overlap, from that of solid fraction
+    // 0.1 up to 1 + gap.
+    const double D = 1.0 + gap;
+    const double phi_D = count * pi / 6 * D * D * D / (L[0] * L[1] * L[2]);
+    double dc = D * std::cbrt(std::min(1.0, 0.1 / phi_D));
+    const int max_sweeps = 20000;
+    for (;;) {
+        bool clear = false;
+        for (int sweep = 0; sweep < max_sweeps && !clear; ++sweep) {
+            clear = true;
+            for (int i = 0; i < count; ++i)
+                for (int j = i + 1; j < count; ++j) {
+                    std::array<double, 3> dd;
+                    double r2 = 0;
+                    for (int a = 0; a < 3; ++a) {
+                        dd[a] = c.x[j][a] - c.x[i][a];
+                        dd[a] -= L[a] * std::round(dd[a] / L[a]);
+                        r2 += dd[a] * dd[a];
+                    }
+                    if (r2 >= dc * dc) continue;
+                    clear = false;
+                    const double r = std::sqrt(r2);
+                    // 1e-9 beyond contact, so that a cleared pair stays cleared after rounding
+                    const double push = 0.5 * (dc - r) + 1e-9;
+                    for (int a = 0; a < 3; ++a) {
+                        const double e = r > 0 ? dd[a] / r : (a == 0 ? 1.0 : 0.0);
+                        c.x[i][a] -= push * e, c.x[j][a] += push * e;
+                    }
+                    for (auto* p : {&c.x[i], &c.x[j]})
+                        for (int a = 0; a < 3; ++a) (*p)[a] -= L[a] * std::floor((*p)[a] / L[a]);
+                }
+        }
+        if (!clear)
+            throw InputError(fmt::format(
+                "random packing: {} grains jammed at diameter {:.4f} (solid fraction {:.3f} at "
+                "that diameter) before reaching {:.4f}; lower the solid fraction or the gap",
+                count, dc, phi_D * std::pow(dc / D, 3), D));
+        if (dc >= D) break;
+        dc = std::min(D, dc * 1.01);
+    }
+    return c;
+}
+
 FrozenConfig random_slot(int n, double phi, double d_over_h, std::uint64_t seed, double gap,
                          double wall_gap, int base_per_d, int edge_multiple) {
     if (n < 1) throw InputError(fmt::format("random slot: n = {} grains; give at least 1", n));

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <numeric>
+#include <set>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/validation/drag_closure.hpp"
@@ -98,10 +99,15 @@ std::string bin_of(double x, const std::vector<double>& edges) {
 }  // namespace
 
 int run_study(const StudyOptions& o) {
-    if (o.kind != "suspension" && o.kind != "slot")
+    if (o.kind != "suspension" && o.kind != "packing" && o.kind != "slot")
         throw InputError("compare-drag: --kind '" + o.kind +
-                         "' is not known; use suspension or slot");
+                         "' is not known; use suspension, packing or slot");
     if (o.configs < 1) throw InputError("compare-drag: --configs must be at least 1");
+    if (o.first_seed < 1) throw InputError("compare-drag: --first-seed must be at least 1");
+    if (o.base_per_d < 1)
+        throw InputError(
+            fmt::format("compare-drag: --base-per-d {} must be at least 1 (3: d = 3 base lengths)",
+                        o.base_per_d));
     if (o.resolved.empty() || o.dx.empty() || o.widths.empty() || o.laws.empty())
         throw InputError("compare-drag: give at least one --resolved, --dx, --width and --law");
     std::vector<int> res = o.resolved;
@@ -123,20 +129,27 @@ int run_study(const StudyOptions& o) {
     conv << "kind,phi,d_over_h,seed,cells_per_d,mean_force,gradient,steps,cells,converged\n";
     const FlowParams flow{o.reynolds};
     const std::vector<double> dh_list = o.kind == "slot" ? o.d_over_h : std::vector<double>{0.0};
-    // bins: key → statistic of |F_u|/|F_r| and of the cosine
-    std::map<std::string, std::pair<Stat, Stat>> by_phi, by_dh, by_gap;
+    // bins: key → the ratios, the cosines and the configurations that put a grain in the bin
+    struct Bin {
+        Stat ratio, cosine;
+        std::set<std::string> configs;
+    };
+    std::map<std::string, Bin> by_phi, by_dh, by_gap;
     std::map<std::string, Stat> gradient_ratio;
     nlohmann::json summary = {
         {"kind", o.kind}, {"reynolds", o.reynolds}, {"configs", nlohmann::json::array()}};
     const auto t0 = std::chrono::steady_clock::now();
     for (double phi : o.phi)
         for (double dh : dh_list)
-            for (int seed = 1; seed <= o.configs; ++seed) {
-                const FrozenConfig c = o.kind == "slot"
-                                           ? random_slot(o.grains, phi, dh, std::uint64_t(seed),
-                                                         o.gap, o.gap, 3, edge_multiple)
-                                           : random_suspension(o.grains, phi, std::uint64_t(seed),
-                                                               o.gap, 3, edge_multiple);
+            for (int seed = o.first_seed; seed < o.first_seed + o.configs; ++seed) {
+                const int b = o.base_per_d;
+                const auto sd = std::uint64_t(seed);
+                const FrozenConfig c =
+                    o.kind == "slot"
+                        ? random_slot(o.grains, phi, dh, sd, o.gap, o.gap, b, edge_multiple)
+                    : o.kind == "packing"
+                        ? random_packing(o.grains, phi, sd, o.gap, b, edge_multiple)
+                        : random_suspension(o.grains, phi, sd, o.gap, b, edge_multiple);
                 const double dh_actual = c.slot ? 1.0 / c.box()[2] : 0.0;
                 std::vector<ModeForces> rf;
                 std::vector<double> ns, fm, gm;
@@ -144,17 +157,18 @@ int run_study(const StudyOptions& o) {
                     rf.push_back(resolved_forces(c, r, flow));
                     double m = 0;
                     for (auto& F : rf.back().force) m += norm(F) / double(c.x.size());
-                    ns.push_back(3.0 * r), fm.push_back(m), gm.push_back(rf.back().gradient);
+                    ns.push_back(double(o.base_per_d) * r), fm.push_back(m),
+                        gm.push_back(rf.back().gradient);
                     conv << fmt::format("{},{:.4f},{:.4f},{},{},{:.6g},{:.6g},{},{},{}\n", o.kind,
-                                        c.solid_fraction(), dh_actual, seed, 3 * r, m,
+                                        c.solid_fraction(), dh_actual, seed, o.base_per_d * r, m,
                                         rf.back().gradient, rf.back().steps, rf.back().cells,
                                         rf.back().converged);
                     spdlog::info(
                         "compare-drag: {} phi {:.3f} d/h {:.2f} seed {}: resolved {} cells per d, "
                         "mean F {:.4f}, "
                         "{} steps{}",
-                        o.kind, c.solid_fraction(), dh_actual, seed, 3 * r, m, rf.back().steps,
-                        rf.back().converged ? "" : " (NOT converged)");
+                        o.kind, c.solid_fraction(), dh_actual, seed, o.base_per_d * r, m,
+                        rf.back().steps, rf.back().converged ? "" : " (NOT converged)");
                 }
                 const ModeForces& truth = rf.back();
                 nlohmann::json cj = {{"phi", c.solid_fraction()},
@@ -179,13 +193,13 @@ int run_study(const StudyOptions& o) {
                                     "compare-drag: dx = {:.3g} d does not divide the aperture "
                                     "{:.3g} d: set-up "
                                     "skipped for d/h = {:.2f}",
-                                    dxb / 3.0, c.box()[2], dh_actual);
+                                    dxb / double(o.base_per_d), c.box()[2], dh_actual);
                                 continue;
                             }
                             const ModeForces u = unresolved_forces(c, s, flow);
                             const GrainComparison g = compare(truth, u);
-                            const std::string setup =
-                                fmt::format("{} dx={:.3g}d w={:g}", o.laws[li], dxb / 3.0, w);
+                            const std::string setup = fmt::format(
+                                "{} dx={:.3g}d w={:g}", o.laws[li], dxb / double(o.base_per_d), w);
                             for (std::size_t i = 0; i < c.x.size(); ++i) {
                                 const auto& a = truth.force[i];
                                 const auto& b = u.force[i];
@@ -195,15 +209,18 @@ int run_study(const StudyOptions& o) {
                                     "{:.6g},{:.6g},{:.6g},{:.6g},"
                                     "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5f},{:.5f},{:.6g}\n",
                                     o.kind, c.solid_fraction(), dh_actual, seed, i, wg, lp,
-                                    3 * res.back(), o.laws[li], dxb / 3.0, w, a[0], a[1], a[2],
-                                    norm(a), b[0], b[1], b[2], norm(b), g.ratio[i], g.cosine[i],
-                                    u.eps[i], u.seen[i], u.law_force);
+                                    o.base_per_d * res.back(), o.laws[li],
+                                    dxb / double(o.base_per_d), w, a[0], a[1], a[2], norm(a), b[0],
+                                    b[1], b[2], norm(b), g.ratio[i], g.cosine[i], u.eps[i],
+                                    u.seen[i], u.law_force);
                                 auto add = [&](auto& m, const std::string& key) {
-                                    m[setup + " | " + key].first.v.push_back(g.ratio[i]);
-                                    m[setup + " | " + key].second.v.push_back(g.cosine[i]);
+                                    Bin& bin = m[setup + " | " + key];
+                                    bin.ratio.v.push_back(g.ratio[i]);
+                                    bin.cosine.v.push_back(g.cosine[i]);
+                                    bin.configs.insert(fmt::format("{} {} {}", phi, dh, seed));
                                 };
-                                add(by_phi,
-                                    "local phi " + bin_of(lp, {0, 0.05, 0.1, 0.2, 0.3, 0.45, 1.0}));
+                                add(by_phi, "local phi " + bin_of(lp, {0, 0.05, 0.1, 0.2, 0.3, 0.4,
+                                                                       0.5, 0.6, 1.0}));
                                 if (c.slot) {
                                     add(by_dh, "d/h " + fmt::format("{:.2f}", dh_actual));
                                     add(by_gap,
@@ -224,9 +241,9 @@ int run_study(const StudyOptions& o) {
                                 "{},{:.4f},{:.4f},{},{},{},{},{:.4g},{:g},{:.6g},{:.6g},{:.6g},{:."
                                 "6g},{:.6g},{:.6g},{},{}\n",
                                 o.kind, c.solid_fraction(), dh_actual, seed, c.x.size(),
-                                3 * res.back(), o.laws[li], dxb / 3.0, w, truth.gradient,
-                                u.gradient, gr, g.mean_ratio, g.mean_cosine, u.law_force / fr_mean,
-                                truth.steps, u.steps);
+                                o.base_per_d * res.back(), o.laws[li], dxb / double(o.base_per_d),
+                                w, truth.gradient, u.gradient, gr, g.mean_ratio, g.mean_cosine,
+                                u.law_force / fr_mean, truth.steps, u.steps);
                             cj["unresolved"].push_back({{"setup", setup},
                                                         {"gradient", u.gradient},
                                                         {"gradient_ratio", gr},
@@ -243,18 +260,20 @@ int run_study(const StudyOptions& o) {
     std::ofstream md(o.out + "/bins.md");
     md << fmt::format(
         "# compare-drag: {} configurations, Re = {:g}, reference resolved at {} cells per d\n\n",
-        o.kind, o.reynolds, 3 * res.back());
+        o.kind, o.reynolds, o.base_per_d * res.back());
     md << "Ratios |F_unresolved| / |F_resolved| per grain, means with 95 % intervals (1.96 "
           "s/√n).\n\n";
-    auto table = [&](const char* title, const std::map<std::string, std::pair<Stat, Stat>>& m) {
+    auto table = [&](const char* title, const std::map<std::string, Bin>& m) {
         if (m.empty()) return;
         md << "## " << title
-           << "\n\n| set-up | bin | n | ratio | 95 % | cosine |\n|---|---|---|---|---|---|\n";
+           << "\n\n| set-up | bin | configurations | grains | ratio | 95 % | cosine "
+              "|\n|---|---|---|---|---|---|---|\n";
         for (auto& [k, st] : m) {
             const auto bar = k.find(" | ");
-            md << fmt::format("| {} | {} | {} | {:.3f} | ± {:.3f} | {:.3f} |\n", k.substr(0, bar),
-                              k.substr(bar + 3), st.first.v.size(), st.first.mean(),
-                              st.first.half95(), st.second.mean());
+            md << fmt::format("| {} | {} | {} | {} | {:.3f} | ± {:.3f} | {:.3f} |\n",
+                              k.substr(0, bar), k.substr(bar + 3), st.configs.size(),
+                              st.ratio.v.size(), st.ratio.mean(), st.ratio.half95(),
+                              st.cosine.mean());
         }
         md << "\n";
     };

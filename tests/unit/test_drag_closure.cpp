@@ -58,6 +58,42 @@ TEST(DragClosure, SlotKeepsGrainsOffTheWalls) {
     EXPECT_GE(least_gap(c), 0.15 - 1e-12);
 }
 
+TEST(DragClosure, PackingReachesDenseSolidFractionsWithItsGap) {
+    // 0.55 is beyond random addition's ~0.38 jamming limit; with a 0.03 d gap the grown grains
+    // are at 0.60, still below random close packing (0.64).
+    for (double phi : {0.3, 0.55}) {
+        const FrozenConfig c = random_packing(24, phi, 5, 0.03, 3, 6);
+        EXPECT_EQ(c.kind, "packing");
+        EXPECT_FALSE(c.slot);
+        EXPECT_EQ(c.box_b[0] % 6, 0);
+        const auto L = c.box();
+        EXPECT_NEAR(c.solid_fraction(), phi, std::numbers::pi / 6 / (L[0] * L[1] * L[2]));
+        EXPECT_GE(least_gap(c), 0.03 - 1e-9) << "phi " << phi;
+        for (auto& p : c.x)
+            for (int a = 0; a < 3; ++a) EXPECT_TRUE(p[a] >= 0 && p[a] < L[a]);
+    }
+    // a seed gives one packing
+    const FrozenConfig a = random_packing(24, 0.4, 9), b = random_packing(24, 0.4, 9);
+    ASSERT_EQ(a.x.size(), b.x.size());
+    for (std::size_t i = 0; i < a.x.size(); ++i) EXPECT_EQ(a.x[i], b.x[i]);
+}
+
+TEST(DragClosure, PackingRefusesWhatItCannotReach) {
+    try {
+        random_packing(24, 0.62, 1);
+        FAIL() << "phi = 0.62 accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("0.6"), std::string::npos) << e.what();
+    }
+    // 0.6 with a 0.1 d gap is 0.80 at the grown diameter: beyond any packing of equal spheres
+    try {
+        random_packing(24, 0.6, 1, 0.1);
+        FAIL() << "phi 0.6 with a 0.1 d gap accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("jammed"), std::string::npos) << e.what();
+    }
+}
+
 TEST(DragClosure, RefusesWhatRandomAdditionCannotDo) {
     try {
         random_suspension(8, 0.5, 1);

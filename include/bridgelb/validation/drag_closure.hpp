@@ -35,7 +35,7 @@ struct FrozenConfig {
     bool slot = false;                     ///< walls at z = 0 and z = box_b[2] b
     std::vector<std::array<double, 3>> x;  ///< grain centres, in d, inside [0, box)
     std::vector<double> d;                 ///< grain diameters, in d (≤ 1)
-    std::string kind;                      ///< "suspension" or "slot"
+    std::string kind;                      ///< "suspension", "packing" or "slot"
 
     std::array<double, 3> box() const {
         return {double(box_b[0]) / base_per_d, double(box_b[1]) / base_per_d,
@@ -51,6 +51,16 @@ struct FrozenConfig {
 /// Throws InputError when phi cannot be reached by random addition (above 0.35) or n < 1.
 FrozenConfig random_suspension(int n, double phi, std::uint64_t seed, double gap = 0.15,
                                int base_per_d = 3, int edge_multiple = 6);
+
+/// A dense random packing of at least n equal grains (diameter 1) at solid fraction phi in a
+/// periodic cube, for the solid fractions random addition cannot reach: random centres pushed
+/// apart by collective rearrangement (Jodrey & Tory 1985, Phys. Rev. A 32:2347) while their
+/// diameter grows in steps of 1 % to 1 + gap, so the least surface gap at diameter 1 is `gap`.
+/// The DEM is not used because its pair search does not see across periodic seams
+/// (dem::Params::pair_contacts). Cube and grain count as random_suspension. Throws InputError
+/// when phi is outside [0.2, 0.6] or the rearrangement jams before (1 + gap)³ phi.
+FrozenConfig random_packing(int n, double phi, std::uint64_t seed, double gap = 0.03,
+                            int base_per_d = 3, int edge_multiple = 6);
 
 /// At least n equal grains at solid fraction phi (of the slot's volume) between two walls h =
 /// 1/(d/h) apart; the aperture is rounded to whole base lengths (aperture_b =
@@ -111,13 +121,15 @@ GrainComparison compare(const ModeForces& resolved, const ModeForces& unresolved
 /// i.e. the bed's or slot's inverse conductance, in each mode), convergence.csv, bins.md (ratios
 /// binned by solid fraction, d/h and wall gap, with 95 % intervals) and summary.json.
 struct StudyOptions {
-    std::string kind = "suspension";  ///< suspension | slot
+    std::string kind = "suspension";  ///< suspension | packing | slot
     std::vector<double> phi{0.02};
     std::vector<double> d_over_h{0.5};
     int grains = 8;
     int configs = 3;
+    int first_seed = 1;            ///< seeds first_seed .. first_seed + configs − 1
+    int base_per_d = 3;            ///< the base length b = d / base_per_d (slots: h = whole b)
     std::vector<int> resolved{2};  ///< cells per base length (d = 3 b: 2 → 6 cells per d)
-    std::vector<int> dx{3};        ///< unresolved dx in base lengths (3 → dx = d)
+    std::vector<int> dx{3};        ///< unresolved dx in base lengths (3 b = d at base_per_d 3)
     std::vector<double> widths{3.0};
     std::vector<std::string> laws{"di-felice"};
     double reynolds = 5.0;

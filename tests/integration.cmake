@@ -25,6 +25,8 @@ set_tests_properties(docs.standalone PROPERTIES LABELS docs)
 foreach(t "mixed_study_option|--case;a.toml;--unresolved-case;b.toml;--grains-csv;c.csv;--phi;0.1|--phi belongs to the random-configuration form"
           "mixed_mouth_option|--time;0.1|--time belongs to the mouth form"
           "unknown_kind|--kind;sphere|--kind 'sphere' is not known"
+          "packing_too_dense|--kind;packing;--phi;0.7|solid fraction 0.7 is outside"
+          "bad_base|--base-per-d;0|--base-per-d 0 must be at least 1"
           "missing_sample|--case;a.toml;--unresolved-case;b.toml;--grains-csv;/nonexistent/g.csv|--grains-csv '/nonexistent/g.csv' cannot be read")
   string(REPLACE "|" ";" parts "${t}")
   list(GET parts 0 name)

@@ -97,12 +97,14 @@ std::string LossMonitor::csv_header() {
 }
 
 std::string LossMonitor::csv_row(const LossRow& r) {
-    return fmt::format(
-        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{},{:.9g},{:.9g},{"
-        "}\n",
-        r.s.t, r.s.q_out, r.q0, r.q_ratio, r.s.dp, r.conductance_ratio, r.passed_volume,
-        r.passed_ratio, r.t_dimensionless, r.s.n_wellbore, r.s.n_fracture, r.s.n_lost,
-        r.s.n_bridges, r.s.plug_front, r.s.bridge_wall_force, r.plugged ? 1 : 0);
+    // A value that does not exist yet (Q0 before the grains arrive, the plug front and the wall
+    // force without a bridge) is an empty field, which CSV readers take as missing, not "nan".
+    auto v = [](double x) { return std::isfinite(x) ? fmt::format("{:.9g}", x) : std::string(); };
+    return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", v(r.s.t), v(r.s.q_out),
+                       v(r.q0), v(r.q_ratio), v(r.s.dp), v(r.conductance_ratio), v(r.passed_volume),
+                       v(r.passed_ratio), v(r.t_dimensionless), r.s.n_wellbore, r.s.n_fracture,
+                       r.s.n_lost, r.s.n_bridges, v(r.s.plug_front), v(r.s.bridge_wall_force),
+                       r.plugged ? 1 : 0);
 }
 
 nlohmann::json LossMonitor::summary() const {

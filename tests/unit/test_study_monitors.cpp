@@ -104,7 +104,10 @@ TEST(StudyMonitors, HandWorkedLossHistory) {
     EXPECT_EQ(col("n_bridges"), "1");
     EXPECT_EQ(col("n_fracture"), "6");
     EXPECT_NEAR(std::stod(col("bridge_wall_force_N")), 0.6, 1e-12);
-    EXPECT_EQ(split(LossMonitor::csv_row(m.rows().front()))[3], "nan");
+    // Q/Q0 before Q0 is measured, and the plug front without a bridge: empty fields, not "nan"
+    const auto first = split(LossMonitor::csv_row(m.rows().front()));
+    EXPECT_EQ(first[3], "");
+    EXPECT_EQ(first[13], "");
 }
 
 TEST(StudyMonitors, NoBridgeNoPlugEvenAtLowFlow) {

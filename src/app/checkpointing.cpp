@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -82,6 +83,30 @@ bool restart_may_change(const std::string& p) {
            p == "dem.end_time" || p == "dem.output_interval";
 }
 
+CaseDifferences case_differences(const std::string& then_values, const std::string& now_values,
+                                 const std::function<bool(const std::string&)>& set_by_case) {
+    const auto then = parse_values(then_values), now = parse_values(now_values);
+    CaseDifferences out;
+    for (auto& [k, v] : then) {
+        auto it = now.find(k);
+        if (it == now.end())
+            out.differ.push_back(fmt::format("{} (checkpoint {}, now absent)", k, v));
+        else if (it->second != v)
+            out.differ.push_back(fmt::format("{} (checkpoint {}, now {})", k, v, it->second));
+    }
+    // A key the checkpoint does not know that this case does not set either came with a later
+    // bridgelb: it takes its default, which keeps the behaviour of the version that wrote the
+    // file (that is how a key is introduced), so it is no difference.
+    for (auto& [k, v] : now)
+        if (!then.count(k)) {
+            if (set_by_case(k))
+                out.differ.push_back(fmt::format("{} (absent in the checkpoint, now {})", k, v));
+            else
+                out.defaulted.push_back(fmt::format("{} = {}", k, v));
+        }
+    return out;
+}
+
 CaseIdentity case_identity(const config::Case& c) {
     CaseIdentity id;
     for (const auto& k : config::schema().keys()) {
@@ -118,35 +143,35 @@ Checkpointing::Checkpointing(const config::Case& c, const RunOptions& opt, std::
     }
     const auto& d = restart_driver_;
     if (d.case_hash != id_.hash) {
-        const auto then = parse_values(d.case_values), now = parse_values(id_.values);
-        std::vector<std::string> diff;
-        for (auto& [k, v] : then) {
-            auto it = now.find(k);
-            if (it == now.end())
-                diff.push_back(fmt::format("{} (checkpoint {}, now absent)", k, v));
-            else if (it->second != v)
-                diff.push_back(fmt::format("{} (checkpoint {}, now {})", k, v, it->second));
+        const auto [diff, added] = case_differences(
+            d.case_values, id_.values, [&](const std::string& k) { return case_.has(k); });
+        if (diff.empty() && !added.empty()) {
+            std::string keys;
+            for (std::size_t i = 0; i < added.size(); ++i) keys += (i ? "; " : "") + added[i];
+            std::cerr << fmt::format(
+                "note: {} predates {} key{} of this bridgelb, taken at the default: {}\n",
+                opt.restart, added.size(), added.size() == 1 ? "" : "s", keys);
         }
-        for (auto& [k, v] : now)
-            if (!then.count(k))
-                diff.push_back(fmt::format("{} (absent in the checkpoint, now {})", k, v));
         std::string listed;
         for (std::size_t i = 0; i < diff.size() && i < 6; ++i) listed += (i ? "; " : "") + diff[i];
         if (diff.size() > 6) listed += fmt::format("; and {} more", diff.size() - 6);
-        throw InputError(fmt::format(
-            "restart file '{}' belongs to another case (written from {}): {} key{} differ{}: {}. "
-            "Restart it with the "
-            "case that wrote it (its text is stored in the file: `bridgelb checkpoint case {}`), "
-            "or drop --restart "
-            "to start this case afresh. A restart may change only the run length, output and "
-            "checkpoint keys "
-            "(simulation.end_time, simulation.steps, dem.end_time, output.*, checkpoint.*, "
-            "study.*)",
-            opt.restart, d.case_file, diff.size(), diff.size() == 1 ? "" : "s",
-            diff.size() == 1 ? "s" : "",
-            listed.empty() ? "(the key lists agree but the hashes do not: the file is damaged)"
-                           : listed,
-            opt.restart));
+        if (!diff.empty() || added.empty())
+            throw InputError(fmt::format(
+                "restart file '{}' belongs to another case (written from {}): {} key{} differ{}: "
+                "{}. "
+                "Restart it with the "
+                "case that wrote it (its text is stored in the file: `bridgelb checkpoint case "
+                "{}`), "
+                "or drop --restart "
+                "to start this case afresh. A restart may change only the run length, output and "
+                "checkpoint keys "
+                "(simulation.end_time, simulation.steps, dem.end_time, output.*, checkpoint.*, "
+                "study.*)",
+                opt.restart, d.case_file, diff.size(), diff.size() == 1 ? "" : "s",
+                diff.size() == 1 ? "s" : "",
+                listed.empty() ? "(the key lists agree but the hashes do not: the file is damaged)"
+                               : listed,
+                opt.restart));
     }
     if (const std::string v = std::string(kVersion) + " (" + kGitVersion + ")"; d.version != v)
         std::cerr << fmt::format(

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "bridgelb/app/checkpointing.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/io/hdf5.hpp"
@@ -159,4 +160,26 @@ TEST(Checkpoint, UncommittedWriterLeavesNothingAndRotationKeepsTheNewest) {
         f.close();
     }
     EXPECT_THROW(io::CheckpointReader r(half), InputError);
+}
+
+// A restart compares the checkpoint's case with this run's, key by key
+// (app::case_differences): a changed value is refused, and so is a key only one side has,
+// except a key of a later bridgelb that this case does not set (it takes its default).
+TEST(CheckpointCase, KeysOfALaterVersionAtTheirDefaultAreNoDifference) {
+    const std::string then = "a = 1\nb = \"x\"\n";
+    const std::string now = "a = 1\nb = \"x\"\nc = \"whole\"\n";
+    auto unset = [](const std::string&) { return false; };
+    auto set = [](const std::string& k) { return k == "c"; };
+    const auto d = bridgelb::app::case_differences(then, now, unset);
+    EXPECT_TRUE(d.differ.empty());
+    ASSERT_EQ(d.defaulted.size(), 1u);
+    EXPECT_EQ(d.defaulted[0], "c = \"whole\"");
+    // the case sets the new key: the checkpoint cannot have run with it
+    EXPECT_EQ(bridgelb::app::case_differences(then, now, set).differ.size(), 1u);
+    // a changed value and a key this version no longer has
+    const auto e =
+        bridgelb::app::case_differences("a = 1\nb = \"x\"\nold = 2\n", "a = 2\nb = \"x\"\n", unset);
+    ASSERT_EQ(e.differ.size(), 2u);
+    EXPECT_NE(e.differ[0].find("a (checkpoint 1, now 2)"), std::string::npos) << e.differ[0];
+    EXPECT_NE(e.differ[1].find("old (checkpoint 2, now absent)"), std::string::npos) << e.differ[1];
 }

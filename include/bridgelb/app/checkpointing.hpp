@@ -38,6 +38,15 @@ struct CaseIdentity {
     std::string values;  ///< "key = value" lines in schema order
 };
 CaseIdentity case_identity(const config::Case& c);
+/// How a checkpoint's case (then_values, CaseIdentity::values of the run that wrote it) differs
+/// from this run's: `differ` lists the keys whose values differ, or that only one of them has;
+/// `defaulted` the keys the checkpoint lacks that this case does not set (set_by_case false):
+/// keys of a later bridgelb at their defaults, accepted on restart.
+struct CaseDifferences {
+    std::vector<std::string> differ, defaulted;
+};
+CaseDifferences case_differences(const std::string& then_values, const std::string& now_values,
+                                 const std::function<bool(const std::string&)>& set_by_case);
 /// Run length, output and checkpoint keys: a restart may give them new values.
 bool restart_may_change(const std::string& generic_path);
 

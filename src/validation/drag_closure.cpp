@@ -65,6 +65,17 @@ void add_random(FrozenConfig& c, int n, std::uint64_t seed, double gap, std::arr
     }
 }
 
+// An empty periodic cube sized for n grains of diameter 1 at solid fraction phi, its edge
+// rounded up to a multiple of `edge_multiple` base lengths (so the unresolved lattices divide it).
+FrozenConfig periodic_cube(const char* kind, int n, double phi, int base_per_d, int edge_multiple) {
+    FrozenConfig c;
+    c.kind = kind, c.base_per_d = base_per_d;
+    const double edge_d = std::cbrt(n * pi / 6 / phi);
+    const int edge_b = round_up(int(std::ceil(edge_d * base_per_d)), edge_multiple);
+    c.box_b = {edge_b, edge_b, edge_b};
+    return c;
+}
+
 // Holds U_s at its target: G = F_grains/V (the grains' resistance, fed forward) + I + (U_t − U)/T,
 // with I the integral of the error (the walls' resistance in a slot) — a PI controller on the
 // first-order response of the mean flow, critically damped for gain 1/T and integral 1/(4T²).
@@ -153,11 +164,7 @@ FrozenConfig random_suspension(int n, double phi, std::uint64_t seed, double gap
             "random suspension: solid fraction {} is outside (0, 0.35], the range random "
             "sequential addition reaches; give a lower one",
             phi));
-    FrozenConfig c;
-    c.kind = "suspension", c.base_per_d = base_per_d;
-    const double edge_d = std::cbrt(n * pi / 6 / phi);
-    const int edge_b = round_up(int(std::ceil(edge_d * base_per_d)), edge_multiple);
-    c.box_b = {edge_b, edge_b, edge_b};
+    FrozenConfig c = periodic_cube("suspension", n, phi, base_per_d, edge_multiple);
     const auto L = c.box();
     add_random(c, grains_for(n, phi, L[0] * L[1] * L[2]), seed, gap, {0, 0, 0}, L);
     return c;
@@ -173,11 +180,7 @@ FrozenConfig random_packing(int n, double phi, std::uint64_t seed, double gap, i
             phi));
     if (!(gap >= 0 && gap < 0.5))
         throw InputError(fmt::format("random packing: gap {} d is outside [0, 0.5)", gap));
-    FrozenConfig c;
-    c.kind = "packing", c.base_per_d = base_per_d;
-    const double edge_d = std::cbrt(n * pi / 6 / phi);
-    const int edge_b = round_up(int(std::ceil(edge_d * base_per_d)), edge_multiple);
-    c.box_b = {edge_b, edge_b, edge_b};
+    FrozenConfig c = periodic_cube("packing", n, phi, base_per_d, edge_multiple);
     const auto L = c.box();
     const int count = grains_for(n, phi, L[0] * L[1] * L[2]);
     std::mt19937_64 rng(seed);

@@ -168,22 +168,20 @@ def write_md(t, path):
     table("By local solid fraction (suspensions and packings)", "local phi", t["local_phi"], cols)
     table("By grain-to-aperture ratio (slots)", "d/h", t["d_over_h"], cols)
     table("By gap to the nearest wall, in d (slots)", "wall gap", t["wall_gap"], cols)
-    if t["conductance"]:
-        md.extend(["## Mean pressure gradient at the same U_s, unresolved / resolved (inverse conductance ratio)", "",
-                   "| set-up | kind | phi | d/h | configurations | ratio | 95 % | law at the mean state / resolved |",
-                   "|---|---|---|---|---|---|---|---|"])
-        for r in t["conductance"]:
-            md.append(f"| {r['setup']} | {r['kind']} | {r['phi']:.2f} | {r['d_over_h']:.2f} | {r['configurations']} | "
-                      f"{r['gradient_ratio']:.3f} | ± {r['ci95']:.3f} | {r['law_over_resolved']:.3f} |")
-        md.append("")
-    if t["tgs"]:
-        md.extend(["## The resolved reference against Tenneti, Garg & Subramaniam (2011)", "",
-                   "| kind | phi | cells per d | configurations | resolved mean F | 95 % | TGS fit | resolved / fit |",
-                   "|---|---|---|---|---|---|---|---|"])
-        for r in t["tgs"]:
-            md.append(f"| {r['kind']} | {r['phi']:.3f} | {r['cells_per_d']} | {r['configurations']} | "
-                      f"{r['resolved']:.3f} | ± {r['ci95']:.3f} | {r['tgs_fit']:.3f} | {r['resolved_over_fit']:.3f} |")
-        md.append("")
+    def section(title, header, lines):
+        if lines:
+            md.extend([f"## {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+                      + lines + [""])
+
+    section("Mean pressure gradient at the same U_s, unresolved / resolved (inverse conductance ratio)",
+            ["set-up", "kind", "phi", "d/h", "configurations", "ratio", "95 %", "law at the mean state / resolved"],
+            [f"| {r['setup']} | {r['kind']} | {r['phi']:.2f} | {r['d_over_h']:.2f} | {r['configurations']} | "
+             f"{r['gradient_ratio']:.3f} | ± {r['ci95']:.3f} | {r['law_over_resolved']:.3f} |" for r in t["conductance"]])
+    section("The resolved reference against Tenneti, Garg & Subramaniam (2011)",
+            ["kind", "phi", "cells per d", "configurations", "resolved mean F", "95 %", "TGS fit", "resolved / fit"],
+            [f"| {r['kind']} | {r['phi']:.3f} | {r['cells_per_d']} | {r['configurations']} | "
+             f"{r['resolved']:.3f} | ± {r['ci95']:.3f} | {r['tgs_fit']:.3f} | {r['resolved_over_fit']:.3f} |"
+             for r in t["tgs"]])
     open(path, "w").write("\n".join(md) + "\n")
 
 

@@ -159,6 +159,17 @@ def test_sweep(bridgelb, work):
     check(os.path.getsize(os.path.join(out, "ensemble.png")) > 0, "ensemble.png written")
     check(len(glob.glob(os.path.join(out, "boundary.y_min.pressure=20", "seed=*"))) == 2,
           "members in KEY=VALUE/seed=K folders")
+    # the loss curves of the ensembles, median and band (docs/study.md §2d's figures)
+    plots = os.path.join(work, "plots")
+    r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "plots", "study.py"), "--ensemble", out,
+                        "--out", plots, "--prefix", "sweep"], capture_output=True, text=True)
+    print(r.stdout, r.stderr)
+    check(r.returncode == 0, f"study.py --ensemble exits 0 (got {r.returncode})")
+    for f in ("sweep-loss-rate.png", "sweep-cumulative-loss.png"):
+        check(os.path.getsize(os.path.join(plots, f)) > 0, f + " written")
+    check("boundary.y_min.pressure=20 (2 members)" not in r.stderr and
+          "boundary.y_min.pressure=2000: 2 of 2 members" in r.stderr,
+          "the diverged members are left out and said")
 
 
 def main():

@@ -4,11 +4,17 @@
   Fig. 12 form: Q/Q0 against passed volume over fracture volume   -> study-loss-rate.png
   Fig. 13 form: cumulative loss against dimensionless time t* = t Q0 / V_f
                                                                    -> study-cumulative-loss.png
-several runs overlaid, with each run's first bridge (triangle) and plug (circle) marked.
+several runs overlaid, with each run's first bridge (triangle) and plug (circle) marked; or, with
+--ensemble, one line per ensemble (the members' median) inside the band of its members (their
+range), each member's curve interpolated on a common V/V_f or t* grid up to where every member
+reaches.
 
 Usage:
   /usr/bin/python3 tools/plots/study.py RUN_DIR [RUN_DIR ...] [--sweep SWEEP_DIR] [--labels A B ...]
                                         [--out docs/img] [--fracture-volume M3] [--prefix study]
+  /usr/bin/python3 tools/plots/study.py --ensemble ENSEMBLE_DIR [ENSEMBLE_DIR ...] [--out D] [--prefix P]
+                                        (a tools/ensemble folder, or a tools/sweep folder of
+                                        ensembles: members in .../seed=N, grouped by their parent)
   /usr/bin/python3 tools/plots/study.py --demo out/study-demo     (synthetic runs, then plots)
 
 A run folder holds the loss monitor's CSV (`*_loss.csv`; else any CSV with a q_out_m3_s
@@ -253,6 +259,47 @@ def _save(fig, path, drawn):
     return True
 
 
+def ensembles_in(folders):
+    """(label, [member folders]) per ensemble: the seed=N folders under each folder (or under
+    its key=value folders), grouped by their parent, in sorted order."""
+    groups = {}
+    for top in folders:
+        for member in sorted(glob.glob(os.path.join(top, "seed=*")) + glob.glob(os.path.join(top, "*", "seed=*"))):
+            groups.setdefault(os.path.dirname(member), []).append(member)
+    return [(os.path.basename(os.path.normpath(parent)), sorted(m, key=lambda f: int(f.rsplit("=", 1)[1])))
+            for parent, m in sorted(groups.items())]
+
+
+def plot_ensemble_bands(ensembles, xkey, ykey, path, xlabel, ylabel, title, scale=1.0):
+    """Median of the members' y(x) on a common grid, inside the members' range; x must grow along
+    each member's history (V/V_f and t* do)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    drawn = 0
+    for i, (label, runs) in enumerate(ensembles):
+        curves = [r for r in runs if xkey in r and ykey in r]
+        if not curves:
+            continue
+        ends = [np.nanmax(r[xkey]) for r in curves]
+        x = np.linspace(0, min(ends), 200)
+        ys = []
+        for r in curves:
+            ok = np.isfinite(r[xkey]) & np.isfinite(r[ykey])
+            ys.append(np.interp(x, r[xkey][ok], r[ykey][ok] * scale))
+        ys = np.array(ys)
+        color = f"C{i % 10}"
+        ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=color, alpha=0.2, lw=0)
+        ax.plot(x, np.median(ys, axis=0), "-", color=color, label=f"{label} ({len(curves)} members)")
+        drawn += 1
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(bottom=0)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    if drawn:
+        ax.legend(fontsize=8)
+    return _save(fig, path, drawn)
+
+
 def runs_of_sweep(sweep_dir):
     with open(os.path.join(sweep_dir, "sweep.json")) as f:
         sw = json.load(f)
@@ -316,8 +363,32 @@ def main():
     ap.add_argument("--prefix", default="study")
     ap.add_argument("--fracture-volume", type=float, default=math.nan, help="V_f (m³) when no summary gives it")
     ap.add_argument("--demo", metavar="DIR", help="write synthetic runs to DIR and plot them there")
+    ap.add_argument("--ensemble", nargs="+", metavar="DIR",
+                    help="ensemble folders (tools/ensemble, or tools/sweep of ensembles): median and band")
     args = ap.parse_args()
     fv = args.fracture_volume
+    if args.ensemble:
+        # A member without a summary has not finished (or is running); a diverged one has no
+        # curve to show: both left out, and said.
+        ensembles = []
+        for label, members in ensembles_in(args.ensemble):
+            loaded = [r for r in (load_run(f, None, fv) for f in members) if r is not None]
+            runs = [r for r in loaded if r["summary"].get("status") in ("completed", "bridged")]
+            if len(runs) < len(members):
+                print(f"{label}: {len(members) - len(runs)} of {len(members)} members unfinished, diverged "
+                      "or failed, left out", file=sys.stderr)
+            ensembles.append((label, runs))
+        if not ensembles:
+            ap.error("no seed=N member folders under " + ", ".join(args.ensemble))
+        ok1 = plot_ensemble_bands(ensembles, "passed_ratio", "q_ratio",
+                                  os.path.join(args.out, f"{args.prefix}-loss-rate.png"),
+                                  "passed volume / fracture volume  $V/V_f$", "dimensionless loss rate  $Q/Q_0$",
+                                  "Loss rate (Lee et al. 2022, Fig. 12 form): median and range of the members")
+        ok2 = plot_ensemble_bands(ensembles, "t_star", "passed_volume",
+                                  os.path.join(args.out, f"{args.prefix}-cumulative-loss.png"),
+                                  "dimensionless time  $t^* = t\\,Q_0/V_f$", "cumulative loss (cm$^3$)",
+                                  "Cumulative loss (Lee et al. 2022, Fig. 13 form): median and range", scale=1e6)
+        return 0 if (ok1 or ok2) else 1
     pairs = []
     if args.demo:
         folders, fv = write_demo(args.demo)

@@ -239,7 +239,9 @@ def run_members(members, bridgelb, threads, jobs, rerun=False, dry_run=False):
 
 def outcome(m):
     """The member as the ensemble counts it: its summary and whether it gave a verdict ('ok'),
-    diverged, or failed (no ended summary: bad input, a crash, a kill, not run)."""
+    diverged, failed (the run exited without an ended summary: bad input, a crash), or is
+    unfinished (no exit recorded: not run yet, running, or killed; --collect-only while a sweep
+    is under way). Unfinished members are counted apart, not as failures."""
     path, summary = read_summary(m.folder)
     rec = m.record or recorded(m) or {}
     rc = rec.get("rc", "missing" if not ended(summary) else None)
@@ -247,6 +249,8 @@ def outcome(m):
         kind = "diverged"
     elif ended(summary) and rc in (0, None):
         kind = "ok"
+    elif not ended(summary) and "rc" not in rec:
+        kind = "unfinished"
     else:
         kind = "failed"
     return {"key": m.key, "value": m.value, "seed": m.seed, "folder": m.folder, "rc": rc,
@@ -290,7 +294,9 @@ def ensemble_stats(outcomes):
         "with_verdict": n,
         "diverged": sum(o["outcome"] == "diverged" for o in outcomes),
         "failed": sum(o["outcome"] == "failed" for o in outcomes),
-        "failed_seeds": [o["seed"] for o in outcomes if o["outcome"] != "ok"],
+        "failed_seeds": [o["seed"] for o in outcomes if o["outcome"] in ("failed", "diverged")],
+        "unfinished": sum(o["outcome"] == "unfinished" for o in outcomes),
+        "unfinished_seeds": [o["seed"] for o in outcomes if o["outcome"] == "unfinished"],
         "ended_by": ends,
         "plugged": len(plugged),
         "plug_probability": {"p": p, "low": lo, "high": hi},
@@ -312,9 +318,10 @@ def ensemble_stats(outcomes):
 def stats_row(key, value, st):
     """One CSV row of an ensemble's statistics."""
     row = {"key": key or "", "value": "" if value is None else value}
-    for k in ("members", "ok", "with_verdict", "diverged", "failed", "plugged", "bridged"):
+    for k in ("members", "ok", "with_verdict", "diverged", "failed", "unfinished", "plugged", "bridged"):
         row[k] = st[k]
     row["failed_seeds"] = " ".join(str(s) for s in st["failed_seeds"])
+    row["unfinished_seeds"] = " ".join(str(s) for s in st["unfinished_seeds"])
     for name in ("plug_probability", "bridge_probability"):
         for part in ("p", "low", "high"):
             row[f"{name}_{part}"] = st[name][part]
@@ -389,6 +396,8 @@ def plot_ensembles(path, case, key, cases):
         note = f"{st['with_verdict']}/{st['members']}"
         if st["diverged"] or st["failed"]:
             note += f"\n{st['diverged']} diverged, {st['failed']} failed"
+        if st["unfinished"]:
+            note += f"\n{st['unfinished']} unfinished"
         ax.annotate(note, (x, -0.02), ha="center", va="top", fontsize=7)
     ax.set_ylim(-0.25, 1.05)
     ax.set_xlim(min(xs) - 0.15 * span, max(xs) + 0.15 * span)
@@ -415,7 +424,8 @@ def print_table(key, cases):
             return "n/a" if x["p"] is None else f"{x['p']:.2f} [{x['low']:.2f}, {x['high']:.2f}]"
 
         print(f"{head}: {st['members']} members, {st['with_verdict']} with a verdict, "
-              f"{st['diverged']} diverged, {st['failed']} failed; plugged {st['plugged']}: {pr(pp)}; "
+              f"{st['diverged']} diverged, {st['failed']} failed, {st['unfinished']} unfinished; "
+              f"plugged {st['plugged']}: {pr(pp)}; "
               f"bridged {st['bridged']}: {pr(bp)}")
 
 
@@ -459,7 +469,7 @@ def run_ensembles(case, key, values, seeds, sets, out, bridgelb, threads, jobs, 
     print(f"wrote {out}/ensemble.json, ensemble.csv, members.json, members.csv"
           + (", ensemble.png" if plot else "") +
           f"; {report['members_run_now']} members run now in {wall:.1f} s")
-    return 0 if all(o["outcome"] == "ok" for o in all_outcomes) else 1
+    return 0 if all(o["outcome"] in ("ok", "unfinished") for o in all_outcomes) else 1
 
 
 def common_arguments(ap):

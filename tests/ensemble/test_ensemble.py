@@ -108,6 +108,13 @@ def test_resume(bridgelb, work):
     check(not runs.ended(summary_of(os.path.join(out, "seed=2"))[1]),
           "seed 2 killed midway: no ended summary")
     check(not os.path.exists(os.path.join(out, "seed=3")), "seed 3 not started")
+    # collected now, the killed and the unstarted member are unfinished, not failed
+    r = subprocess.run(cmd + ["--collect-only"], capture_output=True, text=True)
+    with open(os.path.join(out, "ensemble.json")) as f:
+        c = json.load(f)["cases"][0]
+    check((c["with_verdict"], c["failed"], c["unfinished"], c["unfinished_seeds"]) == (1, 0, 2, [2, 3]),
+          f"collect-only mid-ensemble: 1 with a verdict, seeds 2 and 3 unfinished (got {c})")
+    check(r.returncode == 0, f"collect-only with unfinished members exits 0 (got {r.returncode})")
 
     r = subprocess.run(cmd, capture_output=True, text=True)
     print(r.stdout)

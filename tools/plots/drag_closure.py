@@ -129,7 +129,8 @@ def bins_tables(grains, configs, conv, reynolds=5.0):
             m, h = mean_ci([float(c["gradient_ratio"]) for c in sel])
             out["conductance"].append({"setup": setup_name(s), "kind": key[0], "phi": key[1], "d_over_h": key[2],
                                        "configurations": len(sel), "gradient_ratio": m, "ci95": h,
-                                       "law_over_resolved": mean_ci([float(c["law_over_resolved"]) for c in sel])[0]})
+                                       "law_over_resolved": mean_ci([float(c.get("law_over_resolved", "nan"))
+                                                                     for c in sel])[0]})
     # the resolved reference of the periodic configurations against the TGS fit, per nominal phi
     for kind in ("suspension", "packing"):
         sel = [c for c in conv if c["kind"] == kind]

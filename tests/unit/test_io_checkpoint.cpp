@@ -18,11 +18,16 @@ using namespace bridgelb;
 namespace fs = std::filesystem;
 
 namespace {
+// A fresh path: ctest runs each test in a process of its own and pids recur, so a folder of an
+// earlier process with this pid may still hold the file (a test asserting that nothing is
+// under the final name before commit then failed at random).
 std::string temp_path(const std::string& leaf) {
     const fs::path dir =
         fs::temp_directory_path() / ("bridgelb_ckpt_unit_" + std::to_string(::getpid()));
     fs::create_directories(dir);
-    return (dir / leaf).string();
+    const fs::path p = dir / leaf;
+    fs::remove(p), fs::remove(p.string() + ".tmp");
+    return p.string();
 }
 }  // namespace
 

@@ -208,14 +208,8 @@ def plot_loss_rate(runs, path, title="Loss rate (Lee et al. 2022, Fig. 12 form)"
         ax.text(ax.get_xlim()[1], th, f" plug threshold {th:g}", va="bottom", ha="right", fontsize=8, color="0.4")
     ax.plot([], [], "k^", mfc="none", label="first bridge")
     ax.plot([], [], "ko", mfc="none", label="plug")
-    ax.set_xlabel("passed volume / fracture volume  $V/V_f$")
-    ax.set_ylabel("dimensionless loss rate  $Q/Q_0$")
-    ax.set_ylim(bottom=0)
-    ax.set_title(title, fontsize=10)
-    ax.grid(alpha=0.3)
-    if drawn:
-        ax.legend(fontsize=8)
-    return _save(fig, path, drawn)
+    return _finish(fig, ax, path, drawn, "passed volume / fracture volume  $V/V_f$",
+                   "dimensionless loss rate  $Q/Q_0$", title)
 
 
 def plot_cumulative_loss(runs, path, title="Cumulative loss (Lee et al. 2022, Fig. 13 form)"):
@@ -239,6 +233,18 @@ def plot_cumulative_loss(runs, path, title="Cumulative loss (Lee et al. 2022, Fi
         ax.plot([0, tmax], [0, tmax * vf * 1e6], ":", color="0.4", label="no plug ($Q = Q_0$)")
     ax.set_xlabel("dimensionless time  $t^* = t\\,Q_0/V_f$")
     ax.set_ylabel("cumulative loss (cm$^3$)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    if drawn:
+        ax.legend(fontsize=8)
+    return _save(fig, path, drawn)
+
+
+def _finish(fig, ax, path, drawn, xlabel, ylabel, title):
+    """Labels, a floor at 0, title, grid and legend; then saved (or dropped when nothing was drawn)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(bottom=0)
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
     if drawn:
@@ -290,14 +296,7 @@ def plot_ensemble_bands(ensembles, xkey, ykey, path, xlabel, ylabel, title, scal
         ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=color, alpha=0.2, lw=0)
         ax.plot(x, np.median(ys, axis=0), "-", color=color, label=f"{label} ({len(curves)} members)")
         drawn += 1
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_ylim(bottom=0)
-    ax.set_title(title, fontsize=10)
-    ax.grid(alpha=0.3)
-    if drawn:
-        ax.legend(fontsize=8)
-    return _save(fig, path, drawn)
+    return _finish(fig, ax, path, drawn, xlabel, ylabel, title)
 
 
 def runs_of_sweep(sweep_dir):

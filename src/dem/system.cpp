@@ -1088,11 +1088,15 @@ SystemState System::export_state() const {
         s.wall_point = flat3(I.wpoint);
         s.wall_fn = I.wfn, s.wall_touch = I.wtouch;
     } else {
-        // No lists (a restart's or a migration's state before its first build): the springs
-        // waiting for that build, as the touching contacts import_state reads them back from.
+        // Lists due for a rebuild (grains added or removed since the last build, a restart's or
+        // a migration's state before its first build): the springs that build will take over,
+        // as it gathers them (the touching contacts of the old lists, then the carried ones),
+        // as the touching contacts import_state reads them back from.
+        std::vector<ContactHistory> hist = contact_history();
+        hist.insert(hist.end(), I.carried.begin(), I.carried.end());
         std::unordered_map<std::int64_t, std::int64_t> at;
         for (std::size_t i = 0; i < p_.size(); ++i) at[p_.id[i]] = std::int64_t(i);
-        for (const auto& h : I.carried) {
+        for (const auto& h : hist) {
             const auto a = at.find(h.a);
             if (a == at.end()) continue;
             if (h.b >= 0) {

@@ -374,6 +374,37 @@ TEST(DemState, StateWithoutListsCarriesTheSprings) {
     EXPECT_NE(sa, before);  // the springs did turn on during the step
 }
 
+// A state exported between a grain's arrival and the next list build (the coupled loop's
+// checkpoint after an injection or an outlet) holds the old lists' touching springs, as that
+// build would take them over: the resumed system goes on bitwise (regression: they were lost,
+// and a restarted pour drifted at 1e-7 from the straight run).
+TEST(DemState, ExportBeforeTheRebuildKeepsTheSprings) {
+    const double dt = 1e-6;
+    System straight, first;
+    for (System* s : {&straight, &first}) {
+        build_restart_case(*s);
+        fill_restart_case(*s, 1000);
+        s->advance(300, dt);
+        s->add_particle(Vec3(5e-3, 5e-3, 18e-3), 0.4e-3, 0);
+    }
+    const SystemState st = first.export_state();
+    EXPECT_EQ(st.lists_valid, 0);  // the new grain needs a build
+    std::size_t sliding = 0;
+    for (std::size_t k = 0; k < st.pair_i.size(); ++k) sliding += st.pair_shear[3 * k] != 0;
+    EXPECT_GT(sliding, 20u);  // the springs are in the state
+    System resumed;
+    build_restart_case(resumed);
+    resumed.import_state(st);
+    straight.advance(50, dt);
+    resumed.advance(50, dt);
+    const Particles &a = straight.particles(), &b = resumed.particles();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.x[i], b.x[i]) << "particle " << i;
+        ASSERT_EQ(a.w[i], b.w[i]) << "particle " << i;
+    }
+}
+
 TEST(DemState, ImportRefusesAStateThatDoesNotFit) {
     System s;
     build_restart_case(s);

@@ -444,7 +444,10 @@ def run_ensembles(case, key, values, seeds, sets, out, bridgelb, threads, jobs, 
         members += ms
     t0 = time.monotonic()
     if not collect_only:
-        run_members(members, bridgelb, threads, jobs, rerun, dry_run)
+        # Seed by seed across the values, so that a sweep stopped midway (or accumulated over
+        # several sittings) holds the same seeds at every value.
+        by_seed = [c["members"][k] for k in range(len(seeds)) for c in cases]
+        run_members(by_seed, bridgelb, threads, jobs, rerun, dry_run)
     if dry_run:
         return 0
     wall = time.monotonic() - t0

@@ -10,6 +10,7 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/heat.hpp"
+#include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/study/monitors.hpp"
 
 namespace bridgelb::app {
@@ -90,21 +91,35 @@ void from_json(const nlohmann::json& j, CoupledState& st) {
 std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
                                      const dem::System& dem, const coupling::Coupler& coupler,
                                      const ResumablePvd& pvd, const coupling::Heat* heat) {
-    auto d = ck.driver_state(st.step, st.time);
-    nlohmann::json m{{"loop", to_json(st)}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
-    if (st.loss) m["loss_samples"] = loss_samples(*st.loss);
-    d.monitors_json = m.dump();
-    save_injectors(st.injectors, d, d.monitors_json);
-    return ck.write(d, [&](io::CheckpointWriter& w) {
-        auto g = w.part("dem");
-        io::save_dem(g, dem.export_state());
-        auto cg = w.part("coupling");
-        coupler.save_state(cg);
-        if (heat) {
-            auto tg = w.part("thermal");
-            heat->save(tg);
-        }
-    });
+    // On MPI ranks every rank holds the same grains, loop state and monitors; the coupler's
+    // lattice is gathered on rank 0 (collective), which writes the file one rank writes.
+    const bool root = parallel::rank() == 0;
+    auto coupler_state = coupler.state_for_checkpoint();
+    // The clamp counts are each rank's cells': the file holds their sum.
+    const long long clamped_low = (long long)parallel::sum(std::int64_t(st.clamped_low)),
+                    clamped_high = (long long)parallel::sum(std::int64_t(st.clamped_high));
+    std::string path;
+    if (root) {
+        auto d = ck.driver_state(st.step, st.time);
+        auto loop = to_json(st);
+        loop["clamped_low"] = clamped_low, loop["clamped_high"] = clamped_high;
+        nlohmann::json m{{"loop", loop}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
+        if (st.loss) m["loss_samples"] = loss_samples(*st.loss);
+        d.monitors_json = m.dump();
+        save_injectors(st.injectors, d, d.monitors_json);
+        path = ck.write(d, [&](io::CheckpointWriter& w) {
+            auto g = w.part("dem");
+            io::save_dem(g, dem.export_state());
+            auto cg = w.part("coupling");
+            coupler_state(cg);
+            if (heat) {
+                auto tg = w.part("thermal");
+                heat->save(tg);
+            }
+        });
+    }
+    if (parallel::size() > 1) parallel::barrier();  // the file exists before any rank goes on
+    return path;
 }
 
 void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Coupler& coupler,
@@ -116,6 +131,7 @@ void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Co
     if (heat) heat->load(ck.restart().part("thermal"));
     const auto m = nlohmann::json::parse(d.monitors_json);
     from_json(m.at("loop"), st);
+    if (parallel::rank() != 0) st.clamped_low = st.clamped_high = 0;  // rank 0 carries the totals
     if (st.loss && m.contains("loss_samples")) replay_loss_samples(*st.loss, m.at("loss_samples"));
     restore_injectors(st.injectors, d, ck.restart().path());
 }

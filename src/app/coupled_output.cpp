@@ -329,7 +329,9 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
     for (const Vec3& v : dem.particles().v) vm += v;
     if (!dem.particles().v.empty()) vm /= double(dem.particles().v.size());
     j["grains"]["mean_velocity_m_s"] = {vm.x(), vm.y(), vm.z()};
-    j["viscosity_clamp_cell_steps"] = {{"low", st.clamped_low}, {"high", st.clamped_high}};
+    // Each rank counts its block's cells (collective on ranks, as the summary is).
+    j["viscosity_clamp_cell_steps"] = {{"low", parallel::sum(std::int64_t(st.clamped_low))},
+                                       {"high", parallel::sum(std::int64_t(st.clamped_high))}};
     if (p.has_fracture) {
         j["study"] = st.loss->summary();
         j["study"]["bridge_tolerance_m"] = c.real("coupling.bridge_tolerance");

@@ -72,19 +72,13 @@ void refuse_unsupported_precision(const config::Case& c) {
 
 // What the unresolved mode does not carry to several ranks yet (its fluid and coupling are
 // decomposed, its grains held whole by every rank: run_coupled.cpp).
-void refuse_unresolved_on_ranks(const config::Case& c, const RunOptions& opt) {
-    const std::string why = fmt::format(
-        "is not carried to MPI ranks in simulation.mode = \"unresolved\" yet (this run has {} "
-        "ranks)",
-        parallel::size());
+void refuse_unresolved_on_ranks(const config::Case& c) {
     if (c.flag("thermal.enabled"))
         c.fail("thermal.enabled",
-               "the mud's temperature " + why + ": set thermal.enabled = false or run on one rank");
-    if (c.integer("checkpoint.every_steps") > 0)
-        c.fail("checkpoint.every_steps",
-               "a checkpoint " + why + ": set checkpoint.every_steps = 0 or run on one rank");
-    if (!opt.restart.empty())
-        throw InputError("--restart: a restart " + why + ": run it on one rank");
+               fmt::format("the mud's temperature is not carried to MPI ranks in "
+                           "simulation.mode = \"unresolved\" yet (this run has {} ranks): set "
+                           "thermal.enabled = false or run on one rank",
+                           parallel::size()));
 }
 
 }  // namespace
@@ -141,7 +135,7 @@ int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
             "--ranks-grid: simulation.mode = \"{}\" is not decomposed (\"fluid\", \"dem\" and "
             "\"unresolved\" are); drop --ranks-grid",
             mode));
-    if (mode == "unresolved" && parallel::size() > 1) refuse_unresolved_on_ranks(c, opt);
+    if (mode == "unresolved" && parallel::size() > 1) refuse_unresolved_on_ranks(c);
     refuse_study_keys_outside_coupled(c);
     refuse_idle_thermal_keys(c);
     refuse_unsupported_precision(c);

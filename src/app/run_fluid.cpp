@@ -16,6 +16,7 @@
 #include "bridgelb/app/checkpointing.hpp"
 #include "bridgelb/app/progress.hpp"
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/io/pvd.hpp"
@@ -225,17 +226,7 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
             heat_cells =
                 parallel::gather_blocks(dec, std::span<const double>(block_cells), lbm::d3q7::Q);
         }
-        if (!mine.force.empty())
-            throw RunError("checkpoint: a per-cell force field is not gathered over MPI ranks");
-        io::FluidCells<Real> all;
-        all.n = {s.nx, s.ny, s.nz};
-        all.steps = mine.steps;
-        all.populations =
-            parallel::gather_blocks(dec, std::span<const Real>(mine.populations), lbm::d3q19::Q);
-        // Every rank has a local ν or none has (one mud law for the lattice).
-        if (!mine.viscosity.empty())
-            all.viscosity =
-                parallel::gather_blocks(dec, std::span<const double>(mine.viscosity), 1);
+        const auto all = coupling::gather_fluid_cells(dec, mine);
         std::string path;
         if (root)
             path = ck.write(d, [&](io::CheckpointWriter& w) {

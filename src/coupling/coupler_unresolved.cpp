@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <numbers>
 
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
@@ -266,22 +269,29 @@ class UnresolvedCoupler final : public Coupler {
     // The coupling itself keeps nothing from step to step (before_fluid rebuilds weights,
     // fields and drag); the void fraction is stored because the inlet velocity of injected
     // grains reads it between steps.
-    bool can_checkpoint() const override { return !decomposed(); }  // not on ranks yet
+    bool can_checkpoint() const override { return true; }
 
     void save_state(io::h5::Location& g) const override {
-        auto f = g.create_group("fluid");
-        io::save_fluid(f, *fs_.fluid);
-        g.write("velocity_last_step", std::span<const double>(flatten(vprev_)));
-        g.write("force_last_step", std::span<const double>(flatten(fprev_)));
-        const std::uint8_t hp = have_prev_;
-        g.write("have_last_step", std::span<const std::uint8_t>(&hp, 1));
-        g.write("mass0", std::span<const double>(&mass0_, 1));
-        const std::int64_t cl[2] = {clamped_total_[0], clamped_total_[1]};
-        g.write("viscosity_clamped_cells", std::span<const std::int64_t>(cl, 2));
+        write_state(g, io::fluid_cells(*fs_.fluid), clamped_total_);
+    }
+
+    // On ranks: the lattice's blocks gathered on rank 0 and the clamp counts summed, so the
+    // file is the one a single rank writes (the grains' memory below is every rank's alike).
+    std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
+        if (!decomposed()) return Coupler::state_for_checkpoint();
+        auto cells = std::make_shared<io::FluidCells<double>>(
+            gather_fluid_cells(fs_.decomposition, io::fluid_cells(*fs_.fluid)));
+        const std::array<long long, 2> clamped{
+            (long long)parallel::sum(std::int64_t(clamped_total_[0])),
+            (long long)parallel::sum(std::int64_t(clamped_total_[1]))};
+        return [this, cells, clamped](io::h5::Location& g) { write_state(g, *cells, clamped); };
     }
 
     void load_state(const io::h5::Location& g) override {
-        io::load_fluid(g.group("fluid"), *fs_.fluid);
+        if (decomposed())
+            io::load_fluid(g.group("fluid"), *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
+        else
+            io::load_fluid(g.group("fluid"), *fs_.fluid);
         auto expect = [&](const char* what, std::size_t got, std::size_t want) {
             if (got != want)
                 throw InputError(fmt::format(
@@ -301,11 +311,26 @@ class UnresolvedCoupler final : public Coupler {
         mass0_ = g.read<double>("mass0").at(0);
         const auto cl = g.read<std::int64_t>("viscosity_clamped_cells");
         expect("clamp counters", cl.size(), 2);
-        clamped_total_ = {cl[0], cl[1]};
+        // The counts are the lattice's totals: rank 0 carries them on.
+        const bool root = parallel::rank() == 0;
+        clamped_total_ = {root ? cl[0] : 0, root ? cl[1] : 0};
     }
 
   private:
     bool decomposed() const { return fs_.decomposition.ranks() > 1; }
+
+    void write_state(io::h5::Location& g, const io::FluidCells<double>& cells,
+                     const std::array<long long, 2>& clamped) const {
+        auto f = g.create_group("fluid");
+        io::save_fluid_cells(f, cells);
+        g.write("velocity_last_step", std::span<const double>(flatten(vprev_)));
+        g.write("force_last_step", std::span<const double>(flatten(fprev_)));
+        const std::uint8_t hp = have_prev_;
+        g.write("have_last_step", std::span<const std::uint8_t>(&hp, 1));
+        g.write("mass0", std::span<const double>(&mass0_, 1));
+        const std::int64_t cl[2] = {clamped[0], clamped[1]};
+        g.write("viscosity_clamped_cells", std::span<const std::int64_t>(cl, 2));
+    }
 
     // On ranks: the populations' halo (as the fluid mode's, overlapped), the coupling's ghost
     // planes of ρ and U (parallel::FieldHalo) and its exact completion of the kernel samples.

@@ -120,6 +120,11 @@ FluidCells<Real> fluid_cells(const lbm::Fluid<Real>& fl) {
                 for (int q = 0; q < Q; ++q) c.populations[k++] = fl.stored_population(q, x, y, z);
     c.viscosity = fl.local_viscosity();
     c.force.assign(fl.force_field().begin(), fl.force_field().end());
+    if (fl.porous()) {
+        c.void_fraction.assign(fl.void_fraction().begin(), fl.void_fraction().end());
+        c.drag_coefficient.assign(fl.drag_coefficient().begin(), fl.drag_coefficient().end());
+        c.porous_velocity.assign(fl.porous_velocity().begin(), fl.porous_velocity().end());
+    }
     return c;
 }
 
@@ -133,6 +138,13 @@ void restore_fluid_cells(const FluidCells<Real>& c, const std::array<int, 3>& of
             offset[std::size_t(a)] + n[std::size_t(a)] > c.n[std::size_t(a)])
             throw InputError(fmt::format(
                 "{}: this rank's block does not lie in the checkpoint's lattice", file));
+    if (c.porous() != fl.porous())
+        throw InputError(fmt::format(
+            "{}: the checkpoint's fluid is {} but this case's is {}: it was written by a run of "
+            "another simulation.mode; restart with the case that wrote it, or start afresh without "
+            "--restart",
+            file, c.porous() ? "volume-averaged (unresolved)" : "plain",
+            fl.porous() ? "volume-averaged (unresolved)" : "plain"));
     const std::size_t gcells = std::size_t(c.n[0]) * c.n[1] * c.n[2];
     const auto global = [&](int x, int y, int z) {
         return std::size_t(x + offset[0]) +
@@ -176,6 +188,17 @@ void restore_fluid_cells(const FluidCells<Real>& c, const std::array<int, 3>& of
         const auto mine = block(c.force, 3);
         std::copy(mine.begin(), mine.end(), fl.force_field().begin());
     }
+    if (c.porous()) {
+        if (c.void_fraction.size() != gcells || c.drag_coefficient.size() != gcells ||
+            c.porous_velocity.size() != 3 * gcells)
+            throw InputError(fmt::format(
+                "{}: /fluid holds {} void fractions, {} drag coefficients and {} velocity "
+                "components for {} cells: the file is damaged",
+                file, c.void_fraction.size(), c.drag_coefficient.size(), c.porous_velocity.size(),
+                gcells));
+        fl.restore_porous(block(c.void_fraction, 1), block(c.drag_coefficient, 1),
+                          block(c.porous_velocity, 3));
+    }
 }
 
 template <class Real>
@@ -191,6 +214,11 @@ void save_fluid_cells(h5::Location& g, const FluidCells<Real>& c) {
     // The per-cell force of a coupling enters the half-force-corrected velocity that the next
     // step's forcing interpolates, so it is state too (empty when disabled).
     g.write("force_field", std::span<const double>(c.force));
+    if (c.porous()) {
+        g.write("void_fraction", std::span<const double>(c.void_fraction));
+        g.write("drag_coefficient", std::span<const double>(c.drag_coefficient));
+        g.write("porous_velocity", std::span<const double>(c.porous_velocity));
+    }
 }
 
 template <class Real>
@@ -222,19 +250,17 @@ FluidCells<Real> load_fluid_cells(const h5::Location& g) {
     c.populations = g.read<Real>("cell_populations");
     c.viscosity = g.read<double>("local_viscosity");
     if (g.has("force_field")) c.force = g.read<double>("force_field");
+    if (g.has("void_fraction")) {
+        c.void_fraction = g.read<double>("void_fraction");
+        c.drag_coefficient = g.read<double>("drag_coefficient");
+        c.porous_velocity = g.read<double>("porous_velocity");
+    }
     return c;
 }
 
 template <class Real>
 void save_fluid(h5::Location& g, const lbm::Fluid<Real>& fl) {
     save_fluid_cells(g, fluid_cells(fl));
-    // Porous formulation (unresolved mode): ε and K of the last step and the U it produced,
-    // which the face sweeps and the coupling read before the next step writes them anew.
-    if (fl.porous()) {
-        g.write("void_fraction", fl.void_fraction());
-        g.write("drag_coefficient", fl.drag_coefficient());
-        g.write("porous_velocity", fl.porous_velocity());
-    }
 }
 
 template <class Real>
@@ -248,17 +274,7 @@ void load_fluid(const h5::Location& g, lbm::Fluid<Real>& fl, std::array<int, 3> 
             "lattice keys (lattice.dx, lattice.cells_across, geometry) differ; restart with the "
             "case that wrote it, or start afresh without --restart",
             g.file_name(), c.n[0], c.n[1], c.n[2], global[0], global[1], global[2]));
-    if (g.has("void_fraction") != fl.porous())
-        throw InputError(fmt::format(
-            "{}: the checkpoint's fluid is {} but this case's is {}: it was written by a run of "
-            "another simulation.mode; restart with the case that wrote it, or start afresh without "
-            "--restart",
-            g.file_name(), g.has("void_fraction") ? "volume-averaged (unresolved)" : "plain",
-            fl.porous() ? "volume-averaged (unresolved)" : "plain"));
     restore_fluid_cells(c, offset, fl, g.file_name());
-    if (fl.porous())
-        fl.restore_porous(g.read<double>("void_fraction"), g.read<double>("drag_coefficient"),
-                          g.read<double>("porous_velocity"));
 }
 
 template FluidCells<double> fluid_cells<double>(const lbm::Fluid<double>&);

@@ -211,10 +211,32 @@ bridgelb_mpi_coupled_test(mouth_unresolved ${CMAKE_SOURCE_DIR}/cases/mouth-compa
 # one rank's on 2 and 4 ranks and on 2x2x1.
 bridgelb_mpi_coupled_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4,4:2x2x1 unresolved_pour_loss.csv)
 
+# Restart of the unresolved mode across rank counts: the pour (injection, the loss monitor and
+# bridges, the power-law mud's local ν, ε, K, U and the force field of the porous fluid) stopped
+# every 160 steps and restarted along 1 → 2 → 4 (2x2x1) → 1 ranks ends bit for bit the straight
+# one-rank run: the populations and grains digests and the summary's study and grains entries;
+# the 2-rank stage twice gives bitwise the same checkpoint. The settling box the same along
+# 2 → 4 → 1 (the grains' kernels across the cuts, no injection).
+add_test(NAME mpi.restart_unresolved_pour
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${MPI_DIR}/unresolved_pour.toml -DNAME=unresolved_pour -DEVERY=160
+                 "-DSTAGES=1;2;4:2x2x1;1" -DSETS=simulation.end_time=0 -DAGAIN=1
+                 "-DDIGEST=populations_digest;grains_digest" "-DSUMMARY_KEYS=study;grains"
+                 -DWORKDIR=${MPI_WORK}/restart_unresolved_pour -P ${MPI_DIR}/restart_chain.cmake)
+set_tests_properties(mpi.restart_unresolved_pour PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+add_test(NAME mpi.restart_unresolved_settling
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${MPI_DIR}/unresolved_settling.toml -DNAME=unresolved_settling -DEVERY=96
+                 "-DSTAGES=2;4;1" -DSETS=simulation.end_time=0
+                 "-DDIGEST=populations_digest;grains_digest" -DSUMMARY_KEYS=grains
+                 -DWORKDIR=${MPI_WORK}/restart_unresolved_settling -P ${MPI_DIR}/restart_chain.cmake)
+set_tests_properties(mpi.restart_unresolved_settling PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+
 # What the unresolved mode does not carry to ranks yet is refused there, naming the key.
 foreach(refusal
-    "unresolved_thermal|--set,thermal.enabled=true|thermal.enabled.*is not carried to MPI ranks"
-    "unresolved_checkpoint|--set,checkpoint.every_steps=100|checkpoint.every_steps.*is not carried to MPI ranks")
+    "unresolved_thermal|--set,thermal.enabled=true|thermal.enabled.*is not carried to MPI ranks")
   string(REPLACE "|" ";" r "${refusal}")
   list(GET r 0 what)
   list(GET r 1 args)

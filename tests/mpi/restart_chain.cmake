@@ -8,7 +8,9 @@
 # The dry DEM mode (its run length is a time): -DLENGTH_KEY=dem.end_time -DLENGTH_SUFFIX=e-6 (the
 # step count times dt = 1 µs) -DDIGEST=grains_digest; -DAGAIN=<stage> runs that stage a second
 # time and requires its checkpoint to be bitwise the first's (bridgelb checkpoint compare). A
-# stage "NP:AxBxC" runs on the rank grid AxBxC (--ranks-grid).
+# stage "NP:AxBxC" runs on the rank grid AxBxC (--ranks-grid). DIGEST may name several of the
+# summary's digests ("populations_digest;grains_digest": a coupled run), and
+# -DSUMMARY_KEYS="study;grains" adds those summary entries (as JSON text) to what must agree.
 if(NOT LENGTH_KEY)
   set(LENGTH_KEY simulation.steps)
 endif()
@@ -44,7 +46,15 @@ function(run_stage label stage steps)  # ARGN: extra arguments (--restart FILE)
     message(FATAL_ERROR "${NAME} ${label}: exit ${rc}\n${out}\n${err}")
   endif()
   file(READ ${WORKDIR}/${label}/${NAME}_summary.json js)
-  string(JSON d GET "${js}" ${DIGEST})
+  set(d)
+  foreach(key ${DIGEST})
+    string(JSON one GET "${js}" ${key})
+    string(APPEND d "${one}")
+  endforeach()
+  foreach(key ${SUMMARY_KEYS})
+    string(JSON one GET "${js}" ${key})
+    string(APPEND d "|${key}=${one}")
+  endforeach()
   # The thermal lattice's digest joins the fluid's where the case has one.
   string(JSON dt ERROR_VARIABLE no_thermal GET "${js}" thermal populations_digest)
   if(NOT no_thermal)

@@ -191,7 +191,16 @@ class Coupler {
     virtual bool can_checkpoint() const { return false; }
     /// The coupler's evolving state (its fluid, coupling memory) into a checkpoint group.
     virtual void save_state(io::h5::Location& group) const { (void)group; }
-    /// Back from a checkpoint; called after grains_changed() with the restored grains.
+    /// What save_state writes, taken now. On MPI ranks (a decomposed coupler) every rank calls
+    /// it (collective): the blocks are assembled on rank 0, whose writer puts into its checkpoint
+    /// group the state one rank would write; the other ranks' writer is not called. Default
+    /// (the fluid whole on this rank): save_state itself.
+    virtual std::function<void(io::h5::Location&)> state_for_checkpoint() const {
+        return [this](io::h5::Location& group) { save_state(group); };
+    }
+    /// Back from a checkpoint; called after grains_changed() with the restored grains. A
+    /// decomposed coupler takes its block from the whole lattice the file holds, so a run
+    /// restarts on any rank count.
     virtual void load_state(const io::h5::Location& group) { (void)group; }
 };
 

@@ -51,7 +51,8 @@ DriverState load_driver(const h5::Location& group);
 
 /// The evolving state of a lattice per interior cell (x fastest), independent of the storage
 /// layout, the AA parity and the blocks a run is decomposed into (lbm::Fluid::
-/// stored_population) with its local ν and force field: what a checkpoint stores, so that a run restarts on any rank count.
+/// stored_population) with its local ν, force field and porous state: what a checkpoint
+/// stores, so that a run restarts on any rank count.
 template <class Real>
 struct FluidCells {
     std::array<int, 3> n{0, 0, 0};  ///< cells per axis
@@ -59,10 +60,18 @@ struct FluidCells {
     std::vector<Real> populations;  ///< [cell][q], f*_q as stored
     std::vector<double> viscosity;  ///< [cell] local ν the next step relaxes with; empty: none
     std::vector<double> force;      ///< [cell][3] per-cell force field; empty: none
+    // The porous formulation (unresolved mode): ε and K of the last step and the U it produced,
+    // which the face sweeps and the coupling read before the next step writes them anew. All
+    // three empty for a plain fluid.
+    std::vector<double> void_fraction;     ///< [cell] ε
+    std::vector<double> drag_coefficient;  ///< [cell] K
+    std::vector<double> porous_velocity;   ///< [cell][3] superficial U
+    bool porous() const { return !void_fraction.empty(); }
 };
 /// The state of a whole Fluid (on a decomposed run: of its block).
 template <class Real>
 FluidCells<Real> fluid_cells(const lbm::Fluid<Real>& fl);
+
 /// Writes the block of `cells` that starts at `offset` (the block's first cell in the lattice
 /// `cells` covers; {0,0,0} and the same size for a whole lattice) into `fl`, whose step count
 /// is set first. `file` names the source in errors.
@@ -70,12 +79,12 @@ template <class Real>
 void restore_fluid_cells(const FluidCells<Real>& cells, const std::array<int, 3>& offset,
                          lbm::Fluid<Real>& fl, const std::string& file);
 
-/// The fluid part (/fluid): shape, step count, FluidCells' arrays and, for the unresolved
-/// mode's porous formulation, ε, K and U.
+/// The fluid part (/fluid): shape, step count and FluidCells' arrays (ε, K and U only for the
+/// unresolved mode's porous formulation).
 template <class Real>
 void save_fluid(h5::Location& group, const lbm::Fluid<Real>& fl);
-/// The FluidCells datasets alone: what save_fluid writes for a fluid without the porous
-/// formulation (a decomposed run's rank 0 writes the gathered lattice with it).
+/// The FluidCells datasets: what save_fluid writes (a decomposed run's rank 0 writes the
+/// gathered lattice with it).
 template <class Real>
 void save_fluid_cells(h5::Location& group, const FluidCells<Real>& cells);
 /// The FluidCells datasets of a /fluid part. InputError naming the file when they are missing,

@@ -11,6 +11,7 @@
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/gather.hpp"
 #include "bridgelb/study/monitors.hpp"
 
 namespace bridgelb::app {
@@ -95,6 +96,13 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
     // lattice is gathered on rank 0 (collective), which writes the file one rank writes.
     const bool root = parallel::rank() == 0;
     auto coupler_state = coupler.state_for_checkpoint();
+    // The temperature's blocks likewise (a decomposed lattice's heat saves the gathered cells).
+    const parallel::Decomposition* dec = coupler.decomposition();
+    std::vector<double> heat_cells;
+    if (heat && dec) {
+        const auto mine = heat->block_cells();
+        heat_cells = parallel::gather_blocks(*dec, std::span<const double>(mine), lbm::d3q7::Q);
+    }
     // The clamp counts are each rank's cells': the file holds their sum.
     const long long clamped_low = (long long)parallel::sum(std::int64_t(st.clamped_low)),
                     clamped_high = (long long)parallel::sum(std::int64_t(st.clamped_high));
@@ -114,7 +122,10 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
             coupler_state(cg);
             if (heat) {
                 auto tg = w.part("thermal");
-                heat->save(tg);
+                if (dec)
+                    heat->save(tg, heat_cells);
+                else
+                    heat->save(tg);
             }
         });
     }

@@ -70,17 +70,6 @@ void refuse_unsupported_precision(const config::Case& c) {
                "(thermal.enabled = true): set lattice.precision = \"double\"");
 }
 
-// What the unresolved mode does not carry to several ranks yet (its fluid and coupling are
-// decomposed, its grains held whole by every rank: run_coupled.cpp).
-void refuse_unresolved_on_ranks(const config::Case& c) {
-    if (c.flag("thermal.enabled"))
-        c.fail("thermal.enabled",
-               fmt::format("the mud's temperature is not carried to MPI ranks in "
-                           "simulation.mode = \"unresolved\" yet (this run has {} ranks): set "
-                           "thermal.enabled = false or run on one rank",
-                           parallel::size()));
-}
-
 }  // namespace
 
 // [thermal] keys that would have no effect: the whole section in a dry DEM run (no mud), the
@@ -135,7 +124,6 @@ int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
             "--ranks-grid: simulation.mode = \"{}\" is not decomposed (\"fluid\", \"dem\" and "
             "\"unresolved\" are); drop --ranks-grid",
             mode));
-    if (mode == "unresolved" && parallel::size() > 1) refuse_unresolved_on_ranks(c);
     refuse_study_keys_outside_coupled(c);
     refuse_idle_thermal_keys(c);
     refuse_unsupported_precision(c);

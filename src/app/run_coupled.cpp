@@ -130,7 +130,8 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             mode));
 
     // The mud's temperature ([thermal]): advected by the fluid's velocity field, heats the grains.
-    auto heat = coupling::Heat::from_case(c, s, conv, coupler->fluid(), p.face_type);
+    auto heat = coupling::Heat::from_case(c, s, conv, coupler->fluid(), p.face_type,
+                                          coupler->decomposition());
     if (heat) coupler->mutable_fluid().enable_velocity_field();
 
     CoupledState st;

@@ -90,14 +90,7 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
     // The mud's temperature ([thermal]), advected by the velocity the fluid step writes.
     // On several ranks its lattice is the fluid's block, its halo exchanged as the fluid's.
     std::unique_ptr<coupling::Heat> heat;
-    std::unique_ptr<parallel::HaloExchange<lbm::Thermal>> heat_halo;
-    if constexpr (kDouble) {
-        heat = coupling::Heat::from_case(c, s, conv, fl, fs.face_type,
-                                         dec.ranks() > 1 ? &blk : nullptr);
-        if (heat && dec.ranks() > 1)
-            heat_halo =
-                std::make_unique<parallel::HaloExchange<lbm::Thermal>>(dec, me, heat->lattice());
-    }
+    if constexpr (kDouble) heat = coupling::Heat::from_case(c, s, conv, fl, fs.face_type, &dec);
     if (heat) fl.enable_velocity_field();
     auto advance = [&] {
         const auto clamp = coupling::step_mud(fl, mud, local);
@@ -363,17 +356,7 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
     const double halo_bytes = halo ? parallel::sum(double(halo->bytes_sent_per_step())) : 0.0;
     const double halo_s = halo ? parallel::sum(halo->seconds()) / nranks : 0.0;
     nlohmann::json thermal_summary;
-    if (heat) {
-        thermal_summary = heat->summary();
-        thermal_summary["populations_digest"] =
-            fmt::format("{:016x}", parallel::sum_wrapping(parallel::populations_digest(
-                                       heat->lattice(), blk, {s.nx, s.ny, s.nz})));
-        if (heat_halo)
-            thermal_summary["halo"] = {
-                {"bytes_per_step", parallel::sum(double(heat_halo->bytes_sent_per_step()))},
-                {"seconds_per_step", parallel::sum(heat_halo->seconds()) / nranks /
-                                         double(std::max<long long>(heat_halo->exchanges(), 1))}};
-    }
+    if (heat) thermal_summary = heat->summary();
     if (!root) return 0;
 
     nlohmann::json summary;

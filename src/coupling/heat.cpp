@@ -12,6 +12,7 @@
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/dem/grain_heating.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/digest.hpp"
 
 namespace bridgelb::coupling {
 
@@ -142,6 +143,7 @@ Heat::Heat(const ThermalParams& p, const LatticeSetup& s, const units::Converter
            const parallel::Block& b)
     : p_(p),
       origin_(s.origin + Vec3(b.lo[0], b.lo[1], b.lo[2]) * conv.dx()),  // the block's corner
+      lattice_origin_(s.origin),
       dx_(conv.dx()),
       nx_(b.n[0]),
       ny_(b.n[1]),
@@ -154,14 +156,17 @@ Heat::Heat(const ThermalParams& p, const LatticeSetup& s, const units::Converter
 std::unique_ptr<Heat> Heat::from_case(const config::Case& c, const LatticeSetup& s,
                                       const units::Converter& conv, const lbm::Fluid<double>& fluid,
                                       const std::array<std::string, 6>& face_type,
-                                      const parallel::Block* block) {
+                                      const parallel::Decomposition* dec) {
     if (!c.flag("thermal.enabled")) {
         refuse_unused_thermal_keys(c);
         return nullptr;
     }
     const ThermalParams p = thermal_params(c, s, conv);
-    const parallel::Block blk = block ? *block : parallel::Block{{0, 0, 0}, {s.nx, s.ny, s.nz}};
+    const bool blocks = dec && dec->ranks() > 1;
+    const parallel::Block blk =
+        blocks ? dec->block(parallel::rank()) : parallel::Block{{0, 0, 0}, {s.nx, s.ny, s.nz}};
     std::unique_ptr<Heat> h(new Heat(p, s, conv, blk));
+    h->block_ = blk;
     h->reference_ = p.initial;
     auto& th = h->th_;
     th.set_diffusivity(p.lattice_diffusivity, p.magic);
@@ -235,18 +240,30 @@ std::unique_ptr<Heat> Heat::from_case(const config::Case& c, const LatticeSetup&
     }
     th.initialise(0.0);  // p.initial − reference_
     h->advective_form_ = c.str("simulation.mode") == "resolved";
+    if (h->decomposed_) {
+        if (!blocks)
+            throw RunError(
+                "thermal set-up: the fluid has halo faces but no decomposition was given");
+        const auto ghost = fluid.halo_flags();
+        h->ghost_flags_.assign(ghost.begin(), ghost.end());
+        h->u_halo_ = std::make_unique<parallel::FieldHalo>(*dec, parallel::rank());
+        h->halo_ =
+            std::make_unique<parallel::HaloExchange<lbm::Thermal>>(*dec, parallel::rank(), th);
+    }
     return h;
 }
+
+Heat::~Heat() = default;
 
 void Heat::step(const lbm::Fluid<double>& fluid) {
     if (!fluid.has_velocity_field())
         throw RunError(
             "thermal step: the fluid writes no velocity field (enable_velocity_field was not "
             "called)");
-    if (decomposed_ && (fluid.porous() || advective_form_))
+    if (decomposed_ && advective_form_)
         throw RunError(
-            "thermal step: the advective form (∇·U of the neighbours) is not decomposed over MPI "
-            "ranks; run this mode on one rank");
+            "thermal step: the resolved mode's advective form is not decomposed over MPI ranks; "
+            "run it on one rank");
     // The porous fluid's superficial U is not divergence-free where the void fraction changes
     // (∇·U = −∂ε/∂t as grains move), nor is the velocity the immersed boundary forces around a
     // resolved grain (its smeared forcing moves mud across the surface): advected in
@@ -262,6 +279,11 @@ void Heat::step(const lbm::Fluid<double>& fluid) {
     const auto U = fluid.velocity_field();
     const auto flags = th_.flags();
     const int n[3] = {nx_, ny_, nz_};
+    // A decomposed lattice: the neighbours' planes of U behind the halo faces (the other two
+    // axes' cells, the lower axis fastest), read where a one-rank lattice reads its own cell.
+    std::array<std::vector<double>, 6> ghost_U;
+    if (decomposed_) ghost_U = u_halo_->exchange(U, 3);
+    const lbm::Grid& grid = th_.grid();
     divu_.assign(flags.size(), 0.0);
     auto lin = [&](int x, int y, int z) {
         return std::size_t(x) + std::size_t(nx_) * (std::size_t(y) + std::size_t(ny_) * z);
@@ -281,6 +303,16 @@ void Heat::step(const lbm::Fluid<double>& fluid) {
                         int m[3] = {c[0], c[1], c[2]};
                         m[a] += s;
                         if (m[a] < 0 || m[a] >= n[a]) {
+                            const int f = 2 * a + (s > 0 ? 1 : 0);
+                            if (decomposed_ && u_halo_->has(f)) {
+                                if (ghost_flags_[std::size_t(grid.index(m[0], m[1], m[2]))] !=
+                                    lbm::kFluid)
+                                    return U[3 * l + a];
+                                const int u = a == 0 ? 1 : 0, v = a == 2 ? 1 : 2;
+                                const std::size_t k =
+                                    std::size_t(m[v]) * std::size_t(n[u]) + std::size_t(m[u]);
+                                return ghost_U[std::size_t(f)][3 * k + std::size_t(a)];
+                            }
                             if (!periodic_[a]) return U[3 * l + a];
                             m[a] = (m[a] + n[a]) % n[a];
                         }
@@ -295,25 +327,72 @@ void Heat::step(const lbm::Fluid<double>& fluid) {
 }
 
 double Heat::temperature_at(const Vec3& x) const {
-    // Cell centres at origin + (i + ½) dx: trilinear over the 8 around x, fluid cells only.
-    const Vec3 g = (x - origin_) / dx_ - Vec3(0.5, 0.5, 0.5);
-    const int i0 = int(std::floor(g.x())), j0 = int(std::floor(g.y())), k0 = int(std::floor(g.z()));
-    const double fx = g.x() - i0, fy = g.y() - j0, fz = g.z() - k0;
+    return sample(std::span<const Vec3>(&x, 1), nullptr).temperature[0];
+}
+
+Heat::Samples Heat::sample(std::span<const Vec3> points, const lbm::Fluid<double>* fluid) const {
+    // Per point: the 8 cells' temperatures around it, whether each is a fluid cell of this
+    // block, and ν of the cell holding it; the cells of the whole lattice, each rank filling
+    // those of its block (zero elsewhere, so the sum over the ranks is exact).
+    constexpr std::size_t kPer = 17;
+    const std::size_t np = points.size();
+    std::vector<double> v(np * kPer, 0.0);
     const auto flags = th_.flags();
-    double sw = 0, sT = 0;
-    for (int dk = 0; dk < 2; ++dk)
-        for (int dj = 0; dj < 2; ++dj)
-            for (int di = 0; di < 2; ++di) {
-                const int i = i0 + di, j = j0 + dj, k = k0 + dk;
-                if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
-                if (flags[std::size_t(i) +
-                          std::size_t(nx_) * (std::size_t(j) + std::size_t(ny_) * k)] !=
-                    lbm::kFluid)
-                    continue;
-                const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy) * (dk ? fz : 1 - fz);
-                sw += w, sT += w * th_.temperature(i, j, k);
-            }
-    return sw > 1e-12 ? reference_ + sT / sw : kNaN;
+    const int lo[3] = {lo_[0], lo_[1], lo_[2]}, n[3] = {nx_, ny_, nz_};
+    auto local = [&](int i, int j, int k, std::size_t& l) {
+        const int c[3] = {i - lo[0], j - lo[1], k - lo[2]};
+        for (int a = 0; a < 3; ++a)
+            if (c[a] < 0 || c[a] >= n[a]) return false;
+        l = std::size_t(c[0]) + std::size_t(nx_) * (std::size_t(c[1]) + std::size_t(ny_) * c[2]);
+        return true;
+    };
+    for (std::size_t p = 0; p < np; ++p) {
+        double* e = &v[p * kPer];
+        // Cell centres at origin + (i + ½) dx: trilinear over the 8 around x, fluid cells only.
+        const Vec3 g = (points[p] - lattice_origin_) / dx_ - Vec3(0.5, 0.5, 0.5);
+        const int i0 = int(std::floor(g.x())), j0 = int(std::floor(g.y())),
+                  k0 = int(std::floor(g.z()));
+        int slot = 0;
+        for (int dk = 0; dk < 2; ++dk)
+            for (int dj = 0; dj < 2; ++dj)
+                for (int di = 0; di < 2; ++di, ++slot) {
+                    std::size_t l = 0;
+                    if (!local(i0 + di, j0 + dj, k0 + dk, l) || flags[l] != lbm::kFluid) continue;
+                    const int c[3] = {i0 + di - lo[0], j0 + dj - lo[1], k0 + dk - lo[2]};
+                    e[slot] = th_.temperature(c[0], c[1], c[2]), e[8 + slot] = 1;
+                }
+        if (fluid) {
+            // The mud's local ν at the cell holding the point (the law's, for a non-Newtonian mud).
+            const Vec3 q = (points[p] - lattice_origin_) / dx_;
+            const int c[3] = {std::clamp(int(q.x()), 0, global_[0] - 1),
+                              std::clamp(int(q.y()), 0, global_[1] - 1),
+                              std::clamp(int(q.z()), 0, global_[2] - 1)};
+            std::size_t l = 0;
+            if (local(c[0], c[1], c[2], l)) e[16] = fluid->viscosity_at(std::int64_t(l));
+        }
+    }
+    if (decomposed_) parallel::sum_disjoint(v);
+    Samples out;
+    out.temperature.resize(np);
+    if (fluid) out.viscosity.resize(np);
+    for (std::size_t p = 0; p < np; ++p) {
+        const double* e = &v[p * kPer];
+        const Vec3 g = (points[p] - lattice_origin_) / dx_ - Vec3(0.5, 0.5, 0.5);
+        const double fx = g.x() - std::floor(g.x()), fy = g.y() - std::floor(g.y()),
+                     fz = g.z() - std::floor(g.z());
+        double sw = 0, sT = 0;
+        int slot = 0;
+        for (int dk = 0; dk < 2; ++dk)
+            for (int dj = 0; dj < 2; ++dj)
+                for (int di = 0; di < 2; ++di, ++slot) {
+                    if (e[8 + slot] == 0) continue;
+                    const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy) * (dk ? fz : 1 - fz);
+                    sw += w, sT += w * e[slot];
+                }
+        out.temperature[p] = sw > 1e-12 ? reference_ + sT / sw : kNaN;
+        if (fluid) out.viscosity[p] = e[16];
+    }
+    return out;
 }
 
 void Heat::heat_one(dem::System& dem, std::size_t i, double T_f, const Vec3& u_f, double nu_f,
@@ -342,41 +421,44 @@ void Heat::heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double
                        const std::function<Vec3(const Vec3&)>& fluid_velocity) {
     auto& P = dem.particles();
     heated_ = 0;
+    // Where each grain feels the mud: six points 1.5 dx outside a resolved grain, the centre of
+    // an unresolved one; sampled for all grains at once (one exchange on ranks).
+    const int per = resolved ? 6 : 1;
+    std::vector<Vec3> where;
+    where.reserve(P.x.size() * std::size_t(per));
+    for (std::size_t i = 0; i < P.x.size(); ++i) {
+        const Vec3 c = P.x[i];
+        if (!resolved) {
+            where.push_back(c);
+            continue;
+        }
+        const double r = P.r[i] + 1.5 * dx_;
+        for (int a = 0; a < 3; ++a)
+            for (int sgn : {-1, 1}) {
+                Vec3 q = c;
+                q[a] += sgn * r;
+                where.push_back(q);
+            }
+    }
+    const auto T_at = sample(where, nullptr).temperature;
+    const auto nu_at = sample(P.x, &fluid).viscosity;  // the lattice ν at each centre's cell
     for (std::size_t i = 0; i < P.x.size(); ++i) {
         const Vec3 c = P.x[i];
         const auto& ex = dem.species()[std::size_t(P.species[i])].expansion;
         if (ex.enabled && ex.trigger == dem::Expansion::Trigger::Temperature && P.active[i] &&
             activated_ids_.insert(P.id[i]).second)
             activations_.push_back({P.id[i], P.t_active[i], c});
-        double T_f = 0, nu = 0;
+        double T_f = 0;
         Vec3 u = Vec3::Zero();
         int n = 0;
-        auto sample = [&](const Vec3& q) {
-            const double T = temperature_at(q);
-            if (std::isnan(T)) return;
-            T_f += T, u += fluid_velocity(q), ++n;
-        };
-        if (resolved) {
-            const double r = P.r[i] + 1.5 * dx_;
-            for (int a = 0; a < 3; ++a)
-                for (int sgn : {-1, 1}) {
-                    Vec3 q = c;
-                    q[a] += sgn * r;
-                    sample(q);
-                }
-        } else {
-            sample(c);
+        for (int k = 0; k < per; ++k) {
+            const std::size_t at = i * std::size_t(per) + std::size_t(k);
+            if (std::isnan(T_at[at])) continue;
+            T_f += T_at[at], u += fluid_velocity(where[at]), ++n;
         }
         if (n == 0) continue;  // no mud around it (in a wall): its temperature is kept
         T_f /= n, u /= n;
-        // The mud's local kinematic viscosity at the centre cell (the law's, for a non-Newtonian
-        // mud).
-        const Vec3 g = (c - origin_) / dx_;
-        const int ix = std::clamp(int(g.x()), 0, nx_ - 1), iy = std::clamp(int(g.y()), 0, ny_ - 1),
-                  iz = std::clamp(int(g.z()), 0, nz_ - 1);
-        const double nu_lat = fluid.viscosity_at(std::int64_t(ix) +
-                                                 std::int64_t(nx_) * (iy + std::int64_t(ny_) * iz));
-        nu = nu_lat * dx_ * dx_ / dt;  // the thermal step is the fluid step: dt = converter dt
+        const double nu = nu_at[i] * dx_ * dx_ / dt;  // the thermal step is the fluid step
         heat_one(dem, i, T_f, u, nu, dt);
     }
 }
@@ -384,11 +466,13 @@ void Heat::heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double
 void Heat::adopt_new_grains(dem::System& dem) const {
     auto& P = dem.particles();
     auto& T = dem.temperature();
+    std::vector<std::size_t> fresh;
+    std::vector<Vec3> where;
     for (std::size_t i = 0; i < P.x.size(); ++i)
-        if (std::isnan(T[i])) {
-            const double Tf = temperature_at(P.x[i]);
-            T[i] = std::isnan(Tf) ? p_.initial : Tf;
-        }
+        if (std::isnan(T[i])) fresh.push_back(i), where.push_back(P.x[i]);
+    const auto Tf = sample(where, nullptr).temperature;
+    for (std::size_t k = 0; k < fresh.size(); ++k)
+        T[fresh[k]] = std::isnan(Tf[k]) ? p_.initial : Tf[k];
 }
 
 void Heat::append_fields(std::vector<io::ImageField>& out) const {
@@ -524,6 +608,15 @@ nlohmann::json Heat::summary() const {
     if (heated_ > 0)
         j["grains"] = {{"min_heating_time_s", min_tau_}, {"max_temperature_K", max_grain_T_}};
     j["activated"] = activations_.size();
+    // parallel/digest.hpp: every cell's populations, equal across rank counts when they are
+    j["populations_digest"] = fmt::format(
+        "{:016x}", parallel::sum_wrapping(parallel::populations_digest(th_, block_, global_)));
+    if (halo_) {
+        const double ranks = double(parallel::size());
+        j["halo"] = {{"bytes_per_step", parallel::sum(double(halo_->bytes_sent_per_step()))},
+                     {"seconds_per_step", parallel::sum(halo_->seconds()) / ranks /
+                                              double(std::max<long long>(halo_->exchanges(), 1))}};
+    }
     return j;
 }
 

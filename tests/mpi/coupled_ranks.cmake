@@ -1,7 +1,8 @@
 # Runs an unresolved coupled case on one rank (the plain program) and under mpirun with each of
 # CONFIGS ("NP" automatic grid, "NP:AxBxC" a given one), and requires the run of every config to
 # be the one-rank run bit for bit: the summaries' grains_digest (x, v, ω of every grain) and
-# populations_digest (every cell's populations) equal, the same grains injected and present, and
+# populations_digest (every cell's populations) equal, the same grains injected and present (with
+# [thermal]: the temperature's digest, the hottest grain and the activations too), and
 # each of FILES (the loss-rate series, the grains CSV: written by rank 0) byte for byte the same.
 #   cmake -DBRIDGELB=... -DMPIEXEC=... -DCASE=... -DNAME=... -DWORKDIR=... -DCONFIGS=2,4,4:2x2x1
 #         -DFILES=NAME_loss.csv,NAME_grains.csv [-DSETS=key=value,...] -P coupled_ranks.cmake
@@ -23,7 +24,8 @@ function(run_one label)  # ARGN: the command before "run"
   endif()
   file(READ ${WORKDIR}/${label}/${NAME}_summary.json js)
   set(figures)
-  foreach(key grains_digest populations_digest "grains;injected" "grains;present" "bridge;formed" "grains;mean_velocity_m_s;2")
+  foreach(key grains_digest populations_digest "grains;injected" "grains;present" "bridge;formed" "grains;mean_velocity_m_s;2"
+              "thermal;populations_digest" "thermal;grains;max_temperature_K" "thermal;activated")
     string(REPLACE ";" " " k "${key}")
     string(JSON v ERROR_VARIABLE missing GET "${js}" ${key})
     if(missing)

@@ -210,13 +210,24 @@ bridgelb_mpi_coupled_test(mouth_unresolved ${CMAKE_SOURCE_DIR}/cases/mouth-compa
 # rank): injected counts, the loss series (Q, Q/Q0, regions, bridges) and the end state bitwise
 # one rank's on 2 and 4 ranks and on 2x2x1.
 bridgelb_mpi_coupled_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4,4:2x2x1 unresolved_pour_loss.csv)
+# The same pour with the mud's temperature (hot fracture faces, the pipe wall warmer than the mud):
+# the D3Q7 lattice decomposed as the fluid's, ∇·U of the porous advection across the cuts from
+# the neighbours' planes of U, the grains heated from the temperature at their centres (the
+# stencil's cells from the ranks holding them, summed in one rank's order); bitwise one rank's.
+set(pour_thermal thermal.enabled=true thermal.conductivity=40 thermal.heat_capacity=1000
+                 thermal.initial_temperature=300 thermal.wall_temperature=350
+                 thermal.fracture_temperature=420)
+bridgelb_mpi_coupled_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.toml 2,4:2x2x1
+                          unresolved_pour_thermal_loss.csv SETS ${pour_thermal} simulation.name=unresolved_pour_thermal)
 
 # Restart of the unresolved mode across rank counts: the pour (injection, the loss monitor and
 # bridges, the power-law mud's local ν, ε, K, U and the force field of the porous fluid) stopped
 # every 160 steps and restarted along 1 → 2 → 4 (2x2x1) → 1 ranks ends bit for bit the straight
 # one-rank run: the populations and grains digests and the summary's study and grains entries;
 # the 2-rank stage twice gives bitwise the same checkpoint. The settling box the same along
-# 2 → 4 → 1 (the grains' kernels across the cuts, no injection).
+# 2 → 4 → 1 (the grains' kernels across the cuts, no injection). With the mud's temperature
+# along 2 → 4 → 1 → 2 (the thermal digest compared too; the summary's study figures are not:
+# a chain that starts on 2 ranks sums the first outflow, Q0, in another order, ~1 ulp).
 add_test(NAME mpi.restart_unresolved_pour
          COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                  -DCASE=${MPI_DIR}/unresolved_pour.toml -DNAME=unresolved_pour -DEVERY=160
@@ -224,6 +235,14 @@ add_test(NAME mpi.restart_unresolved_pour
                  "-DDIGEST=populations_digest;grains_digest" "-DSUMMARY_KEYS=study;grains"
                  -DWORKDIR=${MPI_WORK}/restart_unresolved_pour -P ${MPI_DIR}/restart_chain.cmake)
 set_tests_properties(mpi.restart_unresolved_pour PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+add_test(NAME mpi.restart_unresolved_pour_thermal
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DCASE=${MPI_DIR}/unresolved_pour.toml -DNAME=unresolved_pour -DEVERY=160
+                 "-DSTAGES=2;4:2x2x1;1;2" "-DSETS=simulation.end_time=0;${pour_thermal}"
+                 "-DDIGEST=populations_digest;grains_digest" -DSUMMARY_KEYS=grains
+                 -DWORKDIR=${MPI_WORK}/restart_unresolved_pour_thermal -P ${MPI_DIR}/restart_chain.cmake)
+set_tests_properties(mpi.restart_unresolved_pour_thermal PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 add_test(NAME mpi.restart_unresolved_settling
          COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
@@ -234,20 +253,6 @@ add_test(NAME mpi.restart_unresolved_settling
 set_tests_properties(mpi.restart_unresolved_settling PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 
-# What the unresolved mode does not carry to ranks yet is refused there, naming the key.
-foreach(refusal
-    "unresolved_thermal|--set,thermal.enabled=true|thermal.enabled.*is not carried to MPI ranks")
-  string(REPLACE "|" ";" r "${refusal}")
-  list(GET r 0 what)
-  list(GET r 1 args)
-  list(GET r 2 expect)
-  string(REPLACE "," ";" args "${args}")
-  add_test(NAME mpi.refuses_${what}
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run
-                   ${MPI_DIR}/unresolved_settling.toml ${args} --out ${MPI_WORK}/refuses_${what} --quiet)
-  set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
-endforeach()
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
 add_test(NAME mpi.unresolved_frames
          COMMAND sh -c "rm -rf ${MPI_WORK}/unresolved_frames && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_settling.toml --set output.vtk=true --set output.interval=0.06 --out ${MPI_WORK}/unresolved_frames --quiet > /dev/null && cd ${MPI_WORK}/unresolved_frames && ls unresolved_settling_fluid_00000288_p0.vti unresolved_settling_fluid_00000288_p1.vti && grep -c '<Piece ' unresolved_settling_fluid_00000288.pvti && grep -c 'fluid_[0-9]*.pvti' unresolved_settling.pvd")

@@ -26,6 +26,8 @@
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/lbm/thermal.hpp"
 #include "bridgelb/parallel/decomposition.hpp"
+#include "bridgelb/parallel/field_halo.hpp"
+#include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/units/converter.hpp"
 
 namespace bridgelb::coupling {
@@ -58,26 +60,37 @@ void refuse_unused_thermal_keys(const config::Case& c);
 class Heat {
   public:
     /// nullptr when thermal.enabled is false. flags: the fluid's; face_type as FluidSetup's.
-    /// block: this rank's block of a decomposed lattice (FluidSetup::block; the fluid is that
-    /// block, its halo faces and ghost flags become the temperature's); null: the whole
-    /// lattice.
+    /// dec: the blocks of a decomposed lattice (the fluid is this rank's block, its halo faces
+    /// and ghost flags become the temperature's, and the temperature's halo is exchanged as the
+    /// fluid's); null: the whole lattice on this rank.
     static std::unique_ptr<Heat> from_case(const config::Case& c, const LatticeSetup& s,
                                            const units::Converter& conv,
                                            const lbm::Fluid<double>& fluid,
                                            const std::array<std::string, 6>& face_type,
-                                           const parallel::Block* block = nullptr);
+                                           const parallel::Decomposition* dec = nullptr);
+    ~Heat();
 
     /// One thermal step after the fluid step that produced fluid's velocity field.
     void step(const lbm::Fluid<double>& fluid);
     /// Heats every grain over dt from the mud around it (resolved grains: the mean of the mud
     /// temperature at six points 1.5 dx outside the surface; unresolved ones: at the centre).
     /// A grain without a temperature yet takes the mud's. fluid_velocity: SI, at a point.
+    /// Collective on a decomposed lattice (every rank holds the same grains), as
+    /// adopt_new_grains and temperature_at are.
     void heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
                      const std::function<Vec3(const Vec3&)>& fluid_velocity);
     /// Grains without a temperature (new ones) take the mud's where they are.
     void adopt_new_grains(dem::System& dem) const;
     /// Mud temperature (K) at a point: trilinear over the fluid cells around it; NaN where none.
     double temperature_at(const Vec3& x) const;
+    /// The mud temperature (K, NaN where no fluid cell is around) at each point and, with
+    /// `fluid`, the lattice ν of the cell holding it (empty without). On a decomposed lattice
+    /// each cell's value comes from the rank holding it (an exact sum) and every rank sums the
+    /// stencil in one rank's order, so the result is one rank's bit for bit. Collective there.
+    struct Samples {
+        std::vector<double> temperature, viscosity;
+    };
+    Samples sample(std::span<const Vec3> points, const lbm::Fluid<double>* fluid) const;
 
     void append_fields(std::vector<io::ImageField>& out) const;
     /// The thermal part of a checkpoint: the populations per interior cell (f*_q as stored, Q
@@ -105,7 +118,6 @@ class Heat {
     const std::vector<Activation>& activations() const { return activations_; }
     /// The lattice carries T − reference() (K), see reference_.
     const lbm::Thermal& lattice() const { return th_; }
-    /// For the halo exchange of a decomposed lattice, which installs itself as its fill.
     lbm::Thermal& lattice() { return th_; }
     double reference() const { return reference_; }
 
@@ -116,7 +128,8 @@ class Heat {
                   double dt);
 
     ThermalParams p_;
-    Vec3 origin_;
+    Vec3 origin_;          // the block's corner (the lattice's on one rank)
+    Vec3 lattice_origin_;  // the whole lattice's corner: the grains' cells are found from it
     double dx_ = 0;
     int nx_ = 0, ny_ = 0, nz_ = 0;                      // this block's (the lattice's on one rank)
     std::array<int, 3> lo_{0, 0, 0}, global_{0, 0, 0};  // its place in the whole lattice
@@ -139,6 +152,12 @@ class Heat {
     double reference_ = 0;
     std::array<bool, 3> periodic_{};  // per axis, for the divergence of U
     std::vector<double> divu_;
+    // A decomposed lattice: the temperature's halo (installed as the lattice's fill), the ghost
+    // planes of U for ∇·U across the block faces, and the fluid's flags of the ghost cells.
+    std::unique_ptr<parallel::HaloExchange<lbm::Thermal>> halo_;
+    std::unique_ptr<parallel::FieldHalo> u_halo_;
+    std::vector<std::uint8_t> ghost_flags_;
+    parallel::Block block_;
     std::set<std::int64_t> activated_ids_;
 };
 

@@ -65,12 +65,31 @@ bridgelb_mpi_test(thermal_wellbore ${CMAKE_SOURCE_DIR}/cases/fluid/slot_flow.tom
 # 1 → 2 → 4 → 1 ranks must end bitwise where one straight run on one rank ends, with the
 # checkpoints at odd and even step counts (the AA parity): the power-law slot (ω per cell) and
 # the wellbore (Bouzidi walls, three pressure faces, halo edges).
+# Options: STAGES (default 1;2;4;1; "NP:AxBxC" a rank grid), RUN_NAME (simulation.name, default
+# the test's name), AGAIN (a stage run twice, its checkpoints compared), LENGTH_KEY and
+# LENGTH_SUFFIX (the dry DEM's run length is a time), DIGEST (summary digests, default
+# populations_digest), SUMMARY_KEYS (summary entries that must agree too), SETS.
 function(bridgelb_mpi_restart_test name case every)
-  cmake_parse_arguments(M "" "" "SETS" ${ARGN})
-  string(REPLACE ";" "\;" sets "${M_SETS}")
+  cmake_parse_arguments(M "" "RUN_NAME;AGAIN;LENGTH_KEY;LENGTH_SUFFIX" "SETS;STAGES;DIGEST;SUMMARY_KEYS" ${ARGN})
+  if(NOT M_STAGES)
+    set(M_STAGES 1 2 4 1)
+  endif()
+  if(NOT M_RUN_NAME)
+    set(M_RUN_NAME ${name})
+  endif()
+  set(opt)
+  foreach(o AGAIN LENGTH_KEY LENGTH_SUFFIX)
+    if(DEFINED M_${o})
+      list(APPEND opt -D${o}=${M_${o}})
+    endif()
+  endforeach()
+  foreach(o SETS STAGES DIGEST SUMMARY_KEYS)
+    string(REPLACE ";" "\;" v "${M_${o}}")
+    list(APPEND opt "-D${o}=${v}")
+  endforeach()
   add_test(NAME mpi.restart_${name}
            COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCASE=${case}
-                   -DNAME=${name} -DEVERY=${every} "-DSTAGES=1;2;4;1" "-DSETS=${sets}"
+                   -DNAME=${M_RUN_NAME} -DEVERY=${every} ${opt}
                    -DWORKDIR=${MPI_WORK}/restart_${name} -P ${MPI_DIR}/restart_chain.cmake)
   set_tests_properties(mpi.restart_${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
@@ -120,18 +139,11 @@ set_tests_properties(mpi.dem_box PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
 # 400-step run on one rank. A checkpoint on several ranks holds the grains gathered in id order
 # with their springs and forces; the 2-rank stage run twice writes bitwise the same checkpoint.
 # (Measured: a chain that loses the springs, or re-evaluates the forces on restart, fails.)
-set(dem_throw "dem.inject.enabled=false;dem.output_interval=1e-4;dem.insert.count=40"
-    "dem.insert.region_min=[0.3e-3,0.3e-3,0.0];dem.insert.region_max=[5.7e-3,5.7e-3,1.0e-3]"
-    "dem.insert.velocity=[0.5,0.2,-0.5]")
-string(REPLACE ";" "\\;" dem_throw "${dem_throw}")
-add_test(NAME mpi.restart_dem_box
-         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                 -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml -DNAME=dem_box -DEVERY=100
-                 "-DSTAGES=1;2:2x1x1;4:2x2x1;1" "-DSETS=${dem_throw}"
-                 -DLENGTH_KEY=dem.end_time -DLENGTH_SUFFIX=e-6 -DDIGEST=grains_digest -DAGAIN=1
-                 -DWORKDIR=${MPI_WORK}/restart_dem_box -P ${MPI_DIR}/restart_chain.cmake)
-set_tests_properties(mpi.restart_dem_box PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+bridgelb_mpi_restart_test(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml 100
+  STAGES 1 2:2x1x1 4:2x2x1 1 LENGTH_KEY dem.end_time LENGTH_SUFFIX e-6 DIGEST grains_digest AGAIN 1
+  SETS dem.inject.enabled=false dem.output_interval=1e-4 dem.insert.count=40
+       "dem.insert.region_min=[0.3e-3,0.3e-3,0.0]" "dem.insert.region_max=[5.7e-3,5.7e-3,1.0e-3]"
+       "dem.insert.velocity=[0.5,0.2,-0.5]")
 
 # Injection on several ranks (docs/validation.md, "MPI"): a pour of 1529 grains through an inlet
 # that straddles the cuts (tests/mpi/dem_pour_inject.toml, 30 000 steps) on 2 (2x1x1) and 4
@@ -152,14 +164,9 @@ set_tests_properties(mpi.dem_pour_inject PROPERTIES LABELS mpi TIMEOUT 300 PROCE
 # The pour restarted 1 -> 2 (2x1x1) -> 4 (2x2x1) -> 1 ranks, 5000 steps a stage (the falling
 # stream, before the pile): the injector's random stream and bookkeeping cross every restart, and
 # the chain ends with the grains' digest of one straight 20 000-step run on one rank.
-add_test(NAME mpi.restart_dem_pour_inject
-         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                 -DCASE=${MPI_DIR}/dem_pour_inject.toml -DNAME=dem_pour_inject -DEVERY=5000
-                 "-DSTAGES=1;2:2x1x1;4:2x2x1;1" -DSETS=dem.output_interval=5e-3
-                 -DLENGTH_KEY=dem.end_time -DLENGTH_SUFFIX=e-6 -DDIGEST=grains_digest -DAGAIN=1
-                 -DWORKDIR=${MPI_WORK}/restart_dem_pour_inject -P ${MPI_DIR}/restart_chain.cmake)
-set_tests_properties(mpi.restart_dem_pour_inject PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+bridgelb_mpi_restart_test(dem_pour_inject ${MPI_DIR}/dem_pour_inject.toml 5000
+  STAGES 1 2:2x1x1 4:2x2x1 1 LENGTH_KEY dem.end_time LENGTH_SUFFIX e-6 DIGEST grains_digest AGAIN 1
+  SETS dem.output_interval=5e-3)
 
 # A rank grid the DEM box cannot hold is refused.
 set(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml)
@@ -228,30 +235,15 @@ bridgelb_mpi_coupled_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.tom
 # 2 → 4 → 1 (the grains' kernels across the cuts, no injection). With the mud's temperature
 # along 2 → 4 → 1 → 2 (the thermal digest compared too; the summary's study figures are not:
 # a chain that starts on 2 ranks sums the first outflow, Q0, in another order, ~1 ulp).
-add_test(NAME mpi.restart_unresolved_pour
-         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                 -DCASE=${MPI_DIR}/unresolved_pour.toml -DNAME=unresolved_pour -DEVERY=160
-                 "-DSTAGES=1;2;4:2x2x1;1" -DSETS=simulation.end_time=0 -DAGAIN=1
-                 "-DDIGEST=populations_digest;grains_digest" "-DSUMMARY_KEYS=study;grains"
-                 -DWORKDIR=${MPI_WORK}/restart_unresolved_pour -P ${MPI_DIR}/restart_chain.cmake)
-set_tests_properties(mpi.restart_unresolved_pour PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
-add_test(NAME mpi.restart_unresolved_pour_thermal
-         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                 -DCASE=${MPI_DIR}/unresolved_pour.toml -DNAME=unresolved_pour -DEVERY=160
-                 "-DSTAGES=2;4:2x2x1;1;2" "-DSETS=simulation.end_time=0;${pour_thermal}"
-                 "-DDIGEST=populations_digest;grains_digest" -DSUMMARY_KEYS=grains
-                 -DWORKDIR=${MPI_WORK}/restart_unresolved_pour_thermal -P ${MPI_DIR}/restart_chain.cmake)
-set_tests_properties(mpi.restart_unresolved_pour_thermal PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
-add_test(NAME mpi.restart_unresolved_settling
-         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                 -DCASE=${MPI_DIR}/unresolved_settling.toml -DNAME=unresolved_settling -DEVERY=96
-                 "-DSTAGES=2;4;1" -DSETS=simulation.end_time=0
-                 "-DDIGEST=populations_digest;grains_digest" -DSUMMARY_KEYS=grains
-                 -DWORKDIR=${MPI_WORK}/restart_unresolved_settling -P ${MPI_DIR}/restart_chain.cmake)
-set_tests_properties(mpi.restart_unresolved_settling PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+bridgelb_mpi_restart_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 160
+  STAGES 1 2 4:2x2x1 1 AGAIN 1 DIGEST populations_digest grains_digest SUMMARY_KEYS study grains
+  SETS simulation.end_time=0)
+bridgelb_mpi_restart_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.toml 160
+  RUN_NAME unresolved_pour STAGES 2 4:2x2x1 1 2 DIGEST populations_digest grains_digest
+  SUMMARY_KEYS grains SETS simulation.end_time=0 ${pour_thermal})
+bridgelb_mpi_restart_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 96
+  STAGES 2 4 1 DIGEST populations_digest grains_digest SUMMARY_KEYS grains
+  SETS simulation.end_time=0)
 
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
 add_test(NAME mpi.unresolved_frames

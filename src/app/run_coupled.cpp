@@ -220,8 +220,9 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             // The mud's temperature after this step's flow, then the grains' from it; the DEM
             // step below activates those that reached their activation temperature.
             heat->step(coupler->fluid());
-            heat->heat_grains(dem, coupler->fluid(), dt, coupler->resolves_grains(),
-                              [&](const Vec3& x) { return coupler->fluid_velocity(x); });
+            heat->heat_grains(
+                dem, coupler->fluid(), dt, coupler->resolves_grains(),
+                [&](std::span<const Vec3> x) { return coupler->fluid_velocities(x); });
         }
         auto& P = dem.particles();
         const std::size_t n = P.size();

@@ -151,20 +151,29 @@ class UnresolvedCoupler final : public Coupler {
 
     // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
     Vec3 fluid_velocity(const Vec3& x) const override {
+        return fluid_velocities(std::span<const Vec3>(&x, 1))[0];
+    }
+
+    std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
         const auto& fl = *fs_.fluid;
-        const Vec3 p = (x - origin_) / conv_.dx();
-        int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
-        if (decomposed())
-            for (int a = 0; a < 3; ++a) c[a] -= fs_.block.lo[std::size_t(a)];
-        double u[3] = {0, 0, 0};
-        if (fl.grid().interior(c[0], c[1], c[2]) && fl.is_fluid(c[0], c[1], c[2])) {
+        std::vector<double> u(3 * x.size(), 0.0);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            const Vec3 p = (x[k] - origin_) / conv_.dx();
+            int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
+            if (decomposed())
+                for (int a = 0; a < 3; ++a) c[a] -= fs_.block.lo[std::size_t(a)];
+            if (!fl.grid().interior(c[0], c[1], c[2]) || !fl.is_fluid(c[0], c[1], c[2])) continue;
             const auto l = fl.grid().linear(c[0], c[1], c[2]);
             const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
             const auto U = fl.porous_velocity();
-            for (int a = 0; a < 3; ++a) u[a] = conv_.to_si_velocity(U[3 * l + a] / e);
+            for (int a = 0; a < 3; ++a)
+                u[3 * k + std::size_t(a)] = conv_.to_si_velocity(U[3 * l + a] / e);
         }
         if (decomposed()) parallel::sum_disjoint(u);
-        return Vec3(u[0], u[1], u[2]);
+        std::vector<Vec3> out(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k)
+            out[k] = Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]);
+        return out;
     }
 
     Vec3 fluid_momentum() const override {

@@ -417,8 +417,9 @@ void Heat::heat_one(dem::System& dem, std::size_t i, double T_f, const Vec3& u_f
     ++heated_;
 }
 
-void Heat::heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
-                       const std::function<Vec3(const Vec3&)>& fluid_velocity) {
+void Heat::heat_grains(
+    dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
+    const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities) {
     auto& P = dem.particles();
     heated_ = 0;
     // Where each grain feels the mud: six points 1.5 dx outside a resolved grain, the centre of
@@ -442,6 +443,12 @@ void Heat::heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double
     }
     const auto T_at = sample(where, nullptr).temperature;
     const auto nu_at = sample(P.x, &fluid).viscosity;  // the lattice ν at each centre's cell
+    // The mud's velocity where it has a temperature (every rank alike: one exchange on ranks).
+    std::vector<Vec3> wet;
+    for (std::size_t k = 0; k < where.size(); ++k)
+        if (!std::isnan(T_at[k])) wet.push_back(where[k]);
+    const auto u_wet = fluid_velocities(wet);
+    std::size_t next_wet = 0;
     for (std::size_t i = 0; i < P.x.size(); ++i) {
         const Vec3 c = P.x[i];
         const auto& ex = dem.species()[std::size_t(P.species[i])].expansion;
@@ -454,7 +461,7 @@ void Heat::heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double
         for (int k = 0; k < per; ++k) {
             const std::size_t at = i * std::size_t(per) + std::size_t(k);
             if (std::isnan(T_at[at])) continue;
-            T_f += T_at[at], u += fluid_velocity(where[at]), ++n;
+            T_f += T_at[at], u += u_wet[next_wet++], ++n;
         }
         if (n == 0) continue;  // no mud around it (in a wall): its temperature is kept
         T_f /= n, u /= n;

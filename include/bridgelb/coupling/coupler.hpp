@@ -159,6 +159,14 @@ class Coupler {
     virtual lbm::Health check_health(double u_limit) const = 0;
     /// Fluid velocity at a point (m/s), trilinear or nearest cell; zero outside the fluid.
     virtual Vec3 fluid_velocity(const Vec3& x) const = 0;
+    /// fluid_velocity at each point: on MPI ranks one exchange for them all (collective), not
+    /// one a point.
+    virtual std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const {
+        std::vector<Vec3> u;
+        u.reserve(x.size());
+        for (const Vec3& p : x) u.push_back(fluid_velocity(p));
+        return u;
+    }
     /// Total momentum of the lattice fluid, kg·m/s (resolved: including the fluid inside grains).
     virtual Vec3 fluid_momentum() const = 0;
     /// Relative change of the fluid mass since the start.

@@ -74,11 +74,13 @@ class Heat {
     void step(const lbm::Fluid<double>& fluid);
     /// Heats every grain over dt from the mud around it (resolved grains: the mean of the mud
     /// temperature at six points 1.5 dx outside the surface; unresolved ones: at the centre).
-    /// A grain without a temperature yet takes the mud's. fluid_velocity: SI, at a point.
+    /// A grain without a temperature yet takes the mud's. fluid_velocities: SI, at each point
+    /// (Coupler::fluid_velocities).
     /// Collective on a decomposed lattice (every rank holds the same grains), as
     /// adopt_new_grains and temperature_at are.
-    void heat_grains(dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
-                     const std::function<Vec3(const Vec3&)>& fluid_velocity);
+    void heat_grains(
+        dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
+        const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities);
     /// Grains without a temperature (new ones) take the mud's where they are.
     void adopt_new_grains(dem::System& dem) const;
     /// Mud temperature (K) at a point: trilinear over the fluid cells around it; NaN where none.

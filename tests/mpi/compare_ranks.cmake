@@ -6,18 +6,10 @@
 # may differ at round-off (summation order): those whose printed values differ are listed.
 #   cmake -DBRIDGELB=... -DMPIEXEC=... -DCASE=... -DNAME=... -DWORKDIR=... -DCONFIGS="2;4;2:2x1x1"
 #         [-DSETS="key=value;..."] -P compare_ranks.cmake
-set(set_args)
-foreach(s ${SETS})
-  list(APPEND set_args --set ${s})
-endforeach()
-file(REMOVE_RECURSE ${WORKDIR})
+include(${CMAKE_CURRENT_LIST_DIR}/ranks_common.cmake)
 
 function(run_one label)  # ARGN: the command before "run"
-  execute_process(COMMAND ${ARGN} ${BRIDGELB} run ${CASE} ${set_args} ${EXTRA} --out ${WORKDIR}/${label} --quiet
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${NAME} ${label}: exit ${rc}\n${out}\n${err}")
-  endif()
+  run_case(${label} ${ARGN})
   file(READ ${WORKDIR}/${label}/${NAME}_summary.json js)
   set(js "${js}" PARENT_SCOPE)
 endfunction()
@@ -31,16 +23,7 @@ set(ref_js "${js}")
 message(STATUS "${NAME}: 1 rank, digest ${ref}")
 set(failed "")
 foreach(cfg ${CONFIGS})
-  string(REPLACE ":" ";" parts ${cfg})
-  list(GET parts 0 np)
-  set(EXTRA)
-  set(label ranks${np})
-  list(LENGTH parts nparts)
-  if(nparts GREATER 1)
-    list(GET parts 1 grid)
-    set(EXTRA --ranks-grid ${grid})
-    set(label ranks${np}_${grid})
-  endif()
+  parse_config(${cfg})
   run_one(${label} ${MPIEXEC} --allow-run-as-root --oversubscribe -np ${np})
   string(JSON got GET "${js}" populations_digest)
   string(JSON rgrid ERROR_VARIABLE no_grid GET "${js}" ranks_grid)

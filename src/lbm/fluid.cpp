@@ -757,8 +757,11 @@ double Fluid<Real>::density_at(std::int64_t lin) const {
 template <class Real>
 double Fluid<Real>::viscosity_at(std::int64_t lin) const {
     if (!nu_local_) return nu_;
-    const int x = int(lin % g_.nx), y = int((lin / g_.nx) % g_.ny), z = int(lin / (std::int64_t(g_.nx) * g_.ny));
-    return nu_local_[g_.index(x, y, z)];
+    // Two divisions, not three: the unresolved coupling asks this at every kernel cell of every
+    // grain, each step (4.6 % of a reference-study member's samples with three).
+    const std::int64_t row = lin / g_.nx, z = row / g_.ny;
+    const int x = int(lin - row * g_.nx), y = int(row - z * g_.ny);
+    return nu_local_[g_.index(x, y, int(z))];
 }
 
 template <class Real>

@@ -130,7 +130,7 @@ class Member:
 
     def identity(self):
         """What makes two runs the same member: the case file and the overrides."""
-        return {"case": os.path.abspath(self.case), "sets": self.sets}
+        return {"case": case_identity(self.case), "sets": self.sets}
 
     def command(self, bridgelb, threads, restart=None):
         cmd = [bridgelb, "run", self.case]
@@ -161,10 +161,32 @@ def recorded(m):
         return None
 
 
+REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def case_identity(case):
+    """A case file as a member's identity: its path in this repository when it is one of the
+    repository's (so members kept in the repository match in any checkout), else absolute."""
+    path = os.path.abspath(case)
+    rel = os.path.relpath(path, REPOSITORY)
+    return path if rel.startswith("..") else rel
+
+
+def same_identity(recorded_identity, identity):
+    """Whether a recorded identity is this member's; a record written with the case's absolute
+    path (before case_identity, or in another checkout) matches the same repository case."""
+    if recorded_identity == identity:
+        return True
+    case = recorded_identity.get("case", "")
+    return (recorded_identity.get("sets") == identity["sets"] and os.path.isabs(case)
+            and not os.path.isabs(identity["case"])
+            and case.endswith(os.sep + identity["case"]))
+
+
 def check_same_member(m):
     """A folder that holds a run of other overrides is not this member: refuse, naming both."""
     rec = recorded(m)
-    if rec and rec.get("identity") and rec["identity"] != m.identity():
+    if rec and rec.get("identity") and not same_identity(rec["identity"], m.identity()):
         raise SystemExit(f"{m.folder} holds a run of {rec['identity']}, not of {m.identity()}: "
                          "give another --out, or --rerun to replace it")
 

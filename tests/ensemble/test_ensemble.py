@@ -78,6 +78,19 @@ def test_stats():
     e = st["q_ratio_at_passed_ratio"][0]
     check(e["n"] == 2 and abs(e["median"] - 0.15) < 1e-12, "Q/Q0 at V/V_f 1: 2 reached, median 0.15")
 
+    # A member's identity names a repository case by its path in the repository, so members kept
+    # in the repository (docs/study/refsweep-members) match in any checkout; a record written with
+    # the absolute path of another checkout matches the same case, not another case or overrides.
+    case = os.path.join(runs.REPOSITORY, "cases", "quickstart.toml")
+    ident = runs.Member(case, "unused", ["output.vtk=false"], seed=3).identity()
+    check(ident["case"] == os.path.join("cases", "quickstart.toml"), f"identity of a repository case: {ident}")
+    other = {"case": "/elsewhere/bridgelb/cases/quickstart.toml", "sets": ident["sets"]}
+    check(runs.same_identity(other, ident), "a record from another checkout is the same member")
+    check(not runs.same_identity(dict(other, case="/elsewhere/bridgelb/cases/other.toml"), ident),
+          "a record of another case is not")
+    check(not runs.same_identity(dict(other, sets=["output.vtk=true", "dem.seed=3"]), ident),
+          "a record of other overrides is not")
+
 
 def tool(name, *args):
     return [os.path.join(ROOT, "tools", name), *args]

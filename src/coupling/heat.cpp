@@ -441,8 +441,11 @@ void Heat::heat_grains(
                 where.push_back(q);
             }
     }
-    const auto T_at = sample(where, nullptr).temperature;
-    const auto nu_at = sample(P.x, &fluid).viscosity;  // the lattice ν at each centre's cell
+    // The lattice ν at each centre's cell: with the temperatures when they are sampled at the
+    // centres (one pass and one exchange), apart for a resolved grain's six points.
+    auto at_points = sample(where, resolved ? nullptr : &fluid);
+    const auto T_at = std::move(at_points.temperature);
+    const auto nu_at = resolved ? sample(P.x, &fluid).viscosity : std::move(at_points.viscosity);
     // The mud's velocity where it has a temperature (every rank alike: one exchange on ranks).
     std::vector<Vec3> wet;
     for (std::size_t k = 0; k < where.size(); ++k)

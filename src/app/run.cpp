@@ -111,19 +111,8 @@ int run_case_file(const std::string& file, const std::vector<std::string>& overr
 
 int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
     const std::string mode = c.str("simulation.mode");
-    // The fluid, the dry DEM and the unresolved coupling are decomposed over MPI ranks; the
-    // resolved mode on several ranks would run each rank's copy of the whole case.
-    const bool decomposed = mode == "fluid" || mode == "dem" || mode == "unresolved";
-    if (!decomposed && parallel::size() > 1)
-        throw InputError(fmt::format(
-            "simulation.mode = \"{}\" is not decomposed over MPI ranks yet (\"fluid\", \"dem\" "
-            "and \"unresolved\" are): run it on one rank, without mpirun (or mpirun -np 1)",
-            mode));
-    if (!decomposed && opt.ranks_grid != std::array<int, 3>{0, 0, 0})
-        throw InputError(fmt::format(
-            "--ranks-grid: simulation.mode = \"{}\" is not decomposed (\"fluid\", \"dem\" and "
-            "\"unresolved\" are); drop --ranks-grid",
-            mode));
+    // Every mode runs on MPI ranks: the lattice decomposed, the grains divided (dem) or every
+    // rank holding them all (the coupled modes; docs/user-guide.md, "MPI").
     refuse_study_keys_outside_coupled(c);
     refuse_idle_thermal_keys(c);
     refuse_unsupported_precision(c);

@@ -5,13 +5,22 @@
 // coordinates), velocities u dt/dx, forces F ρ dx⁴/dt², torques T ρ dx⁵/dt². The grains'
 // loads of the mode live here too: buoyancy and virtual mass (grain_loads) and the lubrication
 // of the gaps below the lattice's resolution, per DEM substep (ibm/lubrication_loads.hpp).
+//
+// On MPI ranks the lattice is decomposed (every rank holds every grain, as the loop's DEM is
+// replicated): the forcing and the enclosed momentum work on the rank's block in the global
+// lattice's coordinates, their per-marker and per-grain sums completed over the ranks
+// (ibm::BlockFrame), so every rank gets the same loads; the halo is exchanged once more before
+// the forcing, whose predictor reads the neighbours' populations across the cuts.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/coupler.hpp"
+#include "bridgelb/coupling/decomposed_fluid.hpp"
+#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/ibm/hydrodynamic_radius.hpp"
@@ -19,6 +28,8 @@
 #include "bridgelb/ibm/motion.hpp"
 #include "bridgelb/ibm/split_virtual_mass.hpp"
 #include "bridgelb/io/checkpoint.hpp"
+#include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/rheology/lattice.hpp"
 #include "bridgelb/rheology/mapping.hpp"
 
@@ -30,14 +41,16 @@ class ResolvedCoupler final : public Coupler {
     explicit ResolvedCoupler(const CouplerInput& in)
         : s_(in.setup),
           conv_(in.conv),
-          fs_(make_fluid(in.c, in.setup, in.conv)),
+          fs_(make_fluid(in.c, in.setup, in.conv,
+                         {parallel::size(), parallel::rank(), in.ranks_grid})),
           cp_(forcing_params(in.c)) {
         auto& fl = *fs_.fluid;
         mud_ = mud_on_lattice(s_, conv_);
         local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(s_.mud->law);
         if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
         internal_ = in.c.flag("coupling.internal_momentum");
-        mass0_ = fl.total_mass();
+        if (decomposed()) decompose();
+        mass0_ = parallel::sum(fl.total_mass());
         rho_f_ = in.c.real("fluid.density");
         gravity_ = in.dem.params().gravity;
         cv_ = in.c.real("coupling.virtual_mass");
@@ -56,6 +69,7 @@ class ResolvedCoupler final : public Coupler {
         const ibm::ForcingTimings f0 = cp_.forcing().timings();
         {
             ScopedTimer t(timings_ ? &timings_->forcing : nullptr);
+            if (halo_) halo_->exchange();  // the predictor's populations across the cuts
             to_bodies(dem);
             cp_.before_fluid(*fs_.fluid, bodies_);
         }
@@ -134,53 +148,66 @@ class ResolvedCoupler final : public Coupler {
         lub_wall_substeps_ += (long long)lub_->active_walls();
     }
 
-    double outflow(int f) const override {
-        const int axis = f / 2, n[3] = {s_.nx, s_.ny, s_.nz};
-        const double q = fs_.fluid->volume_flux(axis, (f % 2) ? n[axis] - 1 : 0);
-        return conv_.to_si_volume_flux((f % 2) ? q : -q);
-    }
-
-    lbm::Health check_health(double u_limit) const override {
-        return fs_.fluid->check_health(u_limit);
-    }
+    // On ranks (collective): coupling/decomposed_fluid.hpp, and sums over the blocks.
+    double outflow(int face) const override { return outflow_through(fs_, conv_, face); }
+    lbm::Health check_health(double u_limit) const override { return health_of(fs_, u_limit); }
     const lbm::Fluid<double>& fluid() const override { return *fs_.fluid; }
 
     Vec3 fluid_velocity(const Vec3& x) const override {
-        const Vec3 l = (x - s_.origin) / conv_.dx();
-        const int i = int(std::floor(l.x())), j = int(std::floor(l.y())),
-                  k = int(std::floor(l.z()));
-        if (i < 0 || j < 0 || k < 0 || i >= s_.nx || j >= s_.ny || k >= s_.nz) return Vec3::Zero();
-        if (!fs_.fluid->is_fluid(i, j, k)) return Vec3::Zero();
-        auto u = fs_.fluid->velocity(i, j, k);
-        return Vec3(conv_.to_si_velocity(u[0]), conv_.to_si_velocity(u[1]),
-                    conv_.to_si_velocity(u[2]));
+        return fluid_velocities(std::span<const Vec3>(&x, 1))[0];
+    }
+    // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
+    std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
+        const auto& fl = *fs_.fluid;
+        std::vector<double> u(3 * x.size(), 0.0);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            const auto c = fluid_cell_at(fs_, s_.origin, conv_.dx(), x[k]);
+            if (!c) continue;
+            const auto v = fl.velocity((*c)[0], (*c)[1], (*c)[2]);
+            for (int a = 0; a < 3; ++a) u[3 * k + std::size_t(a)] = conv_.to_si_velocity(v[a]);
+        }
+        if (decomposed()) parallel::sum_disjoint(u);
+        std::vector<Vec3> out(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k)
+            out[k] = Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]);
+        return out;
     }
 
     Vec3 fluid_momentum() const override {
         auto m = fs_.fluid->total_momentum();
         const double dx = conv_.dx(), sc = conv_.density() * dx * dx * dx * dx / conv_.dt();
-        return sc * Vec3(m[0], m[1], m[2]);
+        return Vec3(parallel::sum(sc * m[0]), parallel::sum(sc * m[1]), parallel::sum(sc * m[2]));
     }
 
-    double mass_drift() const override { return fs_.fluid->total_mass() / mass0_ - 1.0; }
-    std::int64_t fluid_cells() const override { return fs_.fluid->fluid_cells(); }
+    double mass_drift() const override {
+        return parallel::sum(fs_.fluid->total_mass()) / mass0_ - 1.0;
+    }
+    std::int64_t fluid_cells() const override {
+        return parallel::sum(std::int64_t(fs_.fluid->fluid_cells()));
+    }
 
+    // On ranks: the rank's block (the frame writer joins the pieces).
     void fill_frame(const dem::System& dem, io::ImageData& img) const override {
         const auto& fl = *fs_.fluid;
-        const std::size_t n = std::size_t(s_.nx) * s_.ny * s_.nz;
+        const std::size_t n = std::size_t(fl.grid().interior_cells());
         append_flow_fields(fl, conv_, img.fields);
         io::ImageField phi{"solid fraction", 1, std::vector<double>(n)};
         std::vector<ibm::Body> bodies = bodies_of(dem);
-        ibm::fill_solid_fraction(fl, std::span<const ibm::Body>(bodies), phi.values);
+        ibm::fill_solid_fraction(fl, std::span<const ibm::Body>(bodies), phi.values,
+                                 cp_.forcing().frame());
         img.fields.push_back(std::move(phi));
         if (local_) append_rheology_fields(fl, conv_, img.fields);
         img.flags.resize(n);
         fl.fill_flags(img.flags);
     }
 
+    const parallel::Decomposition* decomposition() const override {
+        return decomposed() ? &fs_.decomposition : nullptr;
+    }
+    // On ranks (collective): every rank gets the whole lattice's.
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
-        fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
+        pressure_of_all(fs_, conv_, pressure, flags);
     }
 
     void summarise(nlohmann::json& j) const override {
@@ -191,6 +218,7 @@ class ResolvedCoupler final : public Coupler {
             j["rheology"] = rheology::to_json(*s_.mud);
             j["rheology_lattice"] = rheology::to_json(*mud_);
         }
+        summarise_lattice(j, fs_, halo_.get(), 2);  // the step's halo and the predictor's
         j["lubrication"] = {{"enabled", lub_.has_value()}};
         if (lub_)
             j["lubrication"].update(
@@ -215,6 +243,20 @@ class ResolvedCoupler final : public Coupler {
     void set_timings(StepTimings* t) override { timings_ = t; }
 
   private:
+    bool decomposed() const { return coupling::decomposed(fs_); }
+
+    // On ranks: the populations' halo (as the fluid mode's, overlapped with the step) and the
+    // frame that completes the immersed boundary's sums over the ranks.
+    void decompose() {
+        const auto& d = fs_.decomposition;
+        halo_ = std::make_unique<parallel::HaloExchange<lbm::Fluid<double>>>(d, parallel::rank(),
+                                                                             *fs_.fluid, true);
+        ibm::BlockFrame f;
+        f.lo = fs_.block.lo, f.global = d.global(), f.periodic = d.periodic();
+        f.sum = [](std::span<double> v) { parallel::sum_each(v); };
+        cp_.set_frame(std::move(f));
+    }
+
     static ibm::ForcingParams forcing_params(const config::Case& c) {
         ibm::ForcingParams p;
         p.sweeps = int(c.integer("coupling.forcing_sweeps"));
@@ -281,8 +323,19 @@ class ResolvedCoupler final : public Coupler {
     // momenta of the previous step (the internal-momentum term differences them), mass0.
     bool can_checkpoint() const override { return true; }
     void save_state(io::h5::Location& g) const override {
+        write_state(g, io::fluid_cells(*fs_.fluid));
+    }
+    // On ranks: the lattice's blocks gathered on rank 0, so the file is the one a single rank
+    // writes (the enclosed momenta are every rank's alike).
+    std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
+        if (!decomposed()) return Coupler::state_for_checkpoint();
+        auto cells = std::make_shared<io::FluidCells<double>>(
+            gather_fluid_cells(fs_.decomposition, io::fluid_cells(*fs_.fluid)));
+        return [this, cells](io::h5::Location& g) { write_state(g, *cells); };
+    }
+    void write_state(io::h5::Location& g, const io::FluidCells<double>& cells) const {
         auto fluid = g.create_group("fluid");
-        io::save_fluid(fluid, *fs_.fluid);
+        io::save_fluid_cells(fluid, cells);
         auto flat = [](const std::vector<ibm::V3>& v) {
             std::vector<double> out;
             for (auto& a : v) out.insert(out.end(), a.begin(), a.end());
@@ -294,7 +347,10 @@ class ResolvedCoupler final : public Coupler {
         g.write("mass0", std::span<const double>(&mass0_, 1));
     }
     void load_state(const io::h5::Location& g) override {
-        io::load_fluid(g.group("fluid"), *fs_.fluid);
+        if (decomposed())
+            io::load_fluid(g.group("fluid"), *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
+        else
+            io::load_fluid(g.group("fluid"), *fs_.fluid);
         // Each step the forcing clears the cells it wrote the step before, then writes anew; a
         // restarted forcing has no list of those cells, so the field it starts from must be the
         // cleared one (it is the IB force alone: nothing else writes it).
@@ -319,6 +375,7 @@ class ResolvedCoupler final : public Coupler {
     const LatticeSetup& s_;
     const units::Converter& conv_;
     FluidSetup fs_;
+    std::unique_ptr<parallel::HaloExchange<lbm::Fluid<double>>> halo_;
     std::optional<rheology::LatticeMap> mud_;
     bool local_ = false, internal_ = true;
     ibm::ResolvedCoupling cp_;

@@ -8,11 +8,11 @@
 #include <numbers>
 
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/coupling/decomposed_fluid.hpp"
 #include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
-#include "bridgelb/parallel/digest.hpp"
 #include "bridgelb/parallel/field_halo.hpp"
 #include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/rheology/lattice.hpp"
@@ -108,45 +108,9 @@ class UnresolvedCoupler final : public Coupler {
     // light SMP grains diverge (docs/theory/unresolved.md). No substep loads: the drag law
     // holds no gaps (coupling.lubrication does not apply).
 
-    // On ranks: the blocks on the face's plane add their part, in rank order.
-    double outflow(int face) const override {
-        const auto& fl = *fs_.fluid;
-        const auto& g = fs_.decomposition.global();
-        const auto& lo = fs_.block.lo;
-        const int axis = face / 2;
-        const bool hi = face % 2;
-        const int local =
-            (hi ? g[std::size_t(axis)] - 1 : 0) - (decomposed() ? lo[std::size_t(axis)] : 0);
-        const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
-        // superficial: the flux
-        double q = local >= 0 && local < n[axis] ? fl.volume_flux(axis, local) : 0.0;
-        if (decomposed()) q = parallel::sum(q);
-        return conv_.to_si_volume_flux(hi ? q : -q);
-    }
-
-    // On ranks: the first rank's failing cell (global), the same answer on every rank.
-    lbm::Health check_health(double u_limit) const override {
-        auto h = fs_.fluid->check_health(u_limit);
-        if (!decomposed()) return h;
-        static const char* kinds[] = {"non-finite density", "non-finite velocity",
-                                      "|u| above limit"};
-        double kind = 0;
-        for (int k = 0; k < 3; ++k)
-            if (!h.ok && h.what == kinds[k]) kind = k + 1;
-        if (!h.ok && kind == 0) kind = 3;
-        const auto& lo = fs_.block.lo;
-        const auto all = parallel::all_gather(
-            std::vector<double>{kind, h.value, double(h.cell[0] + lo[0]), double(h.cell[1] + lo[1]),
-                                double(h.cell[2] + lo[2])});
-        for (std::size_t r = 0; r < all.size(); r += 5)
-            if (all[r] > 0) {
-                lbm::Health out;
-                out.ok = false, out.what = kinds[int(all[r]) - 1], out.value = all[r + 1];
-                out.cell = {int(all[r + 2]), int(all[r + 3]), int(all[r + 4])};
-                return out;
-            }
-        return {};
-    }
+    // On ranks (collective): coupling/decomposed_fluid.hpp.
+    double outflow(int face) const override { return outflow_through(fs_, conv_, face); }
+    lbm::Health check_health(double u_limit) const override { return health_of(fs_, u_limit); }
     const lbm::Fluid<double>& fluid() const override { return *fs_.fluid; }
 
     // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
@@ -158,12 +122,9 @@ class UnresolvedCoupler final : public Coupler {
         const auto& fl = *fs_.fluid;
         std::vector<double> u(3 * x.size(), 0.0);
         for (std::size_t k = 0; k < x.size(); ++k) {
-            const Vec3 p = (x[k] - origin_) / conv_.dx();
-            int c[3] = {int(std::floor(p[0])), int(std::floor(p[1])), int(std::floor(p[2]))};
-            if (decomposed())
-                for (int a = 0; a < 3; ++a) c[a] -= fs_.block.lo[std::size_t(a)];
-            if (!fl.grid().interior(c[0], c[1], c[2]) || !fl.is_fluid(c[0], c[1], c[2])) continue;
-            const auto l = fl.grid().linear(c[0], c[1], c[2]);
+            const auto c = fluid_cell_at(fs_, origin_, conv_.dx(), x[k]);
+            if (!c) continue;
+            const auto l = fl.grid().linear((*c)[0], (*c)[1], (*c)[2]);
             const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
             const auto U = fl.porous_velocity();
             for (int a = 0; a < 3; ++a)
@@ -206,33 +167,14 @@ class UnresolvedCoupler final : public Coupler {
         fl.fill_flags(img.flags);
     }
 
-    // On ranks (collective): every rank gets the whole lattice's, each block placed by its
-    // rank (an exact sum and an or: every cell is one rank's).
     const parallel::Decomposition* decomposition() const override {
         return decomposed() ? &fs_.decomposition : nullptr;
     }
 
+    // On ranks (collective): every rank gets the whole lattice's.
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
-        if (!decomposed()) return fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
-        std::vector<double> p;
-        std::vector<std::uint8_t> f;
-        fill_pressure_and_flags(*fs_.fluid, conv_, p, f);
-        const auto& g = fs_.decomposition.global();
-        const auto& b = fs_.block;
-        pressure.assign(std::size_t(g[0]) * g[1] * g[2], 0.0), flags.assign(pressure.size(), 0);
-        std::size_t k = 0;
-        for (int z = 0; z < b.n[2]; ++z)
-            for (int y = 0; y < b.n[1]; ++y)
-                for (int x = 0; x < b.n[0]; ++x, ++k) {
-                    const std::size_t at =
-                        std::size_t(b.lo[0] + x) +
-                        std::size_t(g[0]) * (std::size_t(b.lo[1] + y) +
-                                             std::size_t(g[1]) * std::size_t(b.lo[2] + z));
-                    pressure[at] = p[k], flags[at] = f[k];
-                }
-        parallel::sum_disjoint(pressure);
-        parallel::or_each(flags);
+        pressure_of_all(fs_, conv_, pressure, flags);
     }
 
     void summarise(nlohmann::json& j) const override {
@@ -252,18 +194,9 @@ class UnresolvedCoupler final : public Coupler {
             {"viscosity_clamped_cells_high", parallel::sum(std::int64_t(clamped_total_[1]))},
             {"hydrostatic", mixture_ ? "mixture" : "fluid"}};
         j["lubrication"] = {{"enabled", false}};
-        // parallel/digest.hpp: equal across rank counts when the populations are, bit for bit
-        j["populations_digest"] =
-            fmt::format("{:016x}", parallel::sum_wrapping(parallel::populations_digest(
-                                       *fs_.fluid, fs_.block, fs_.decomposition.global())));
+        summarise_lattice(j, fs_, halo_.get());
         if (decomposed()) {
             const auto& d = fs_.decomposition;
-            j["ranks"] = d.ranks();
-            j["ranks_grid"] = {d.grid()[0], d.grid()[1], d.grid()[2]};
-            j["halo"] = {
-                {"bytes_per_step", parallel::sum(double(halo_->bytes_sent_per_step()))},
-                {"seconds_per_step", parallel::sum(halo_->seconds()) / d.ranks() /
-                                         double(std::max<long long>(halo_->exchanges(), 1))}};
             // the coupling's exchanges: the ghost planes of ρ and U, and the samples completed
             // at the kernel cells (the array every rank contributes to the sum)
             const double n = double(std::max<long long>(steps_, 1));
@@ -326,7 +259,7 @@ class UnresolvedCoupler final : public Coupler {
     }
 
   private:
-    bool decomposed() const { return fs_.decomposition.ranks() > 1; }
+    bool decomposed() const { return coupling::decomposed(fs_); }
 
     void write_state(io::h5::Location& g, const io::FluidCells<double>& cells,
                      const std::array<long long, 2>& clamped) const {

@@ -5,12 +5,37 @@
 
 namespace bridgelb::ibm {
 
+namespace {
+// A fluid's place in the global lattice (BlockFrame): cells per axis, periodic axes, first cell.
+struct Place {
+    int N[3], off[3];
+    bool periodic[3];
+    template <class Real>
+    Place(const lbm::Fluid<Real>& fl, const BlockFrame& f) {
+        const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+        for (int a = 0; a < 3; ++a) {
+            const bool given = f.global[std::size_t(a)] > 0;
+            N[a] = given ? f.global[std::size_t(a)] : n[a];
+            periodic[a] = given ? f.periodic[std::size_t(a)]
+                                : fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic;
+            off[a] = f.lo[std::size_t(a)];
+        }
+    }
+    /// The fluid's cell of global coordinate c on axis a (wrapped on a periodic axis); may lie
+    /// outside the fluid.
+    int local(int c, int a) const {
+        if (periodic[a]) c = ((c % N[a]) + N[a]) % N[a];
+        return c - off[a];
+    }
+};
+}  // namespace
+
 template <class Real>
-void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3& angular) {
+void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3& angular,
+                       const BlockFrame& frame) {
     using namespace lbm::d3q19;
     const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
-    bool periodic[3];
-    for (int a = 0; a < 3; ++a) periodic[a] = fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic;
+    const Place place(fl, frame);
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) lo[a] = int(std::floor(b.x[a] - b.radius - 1)), hi[a] = int(std::ceil(b.x[a] + b.radius + 1));
     // Post-collision populations: Σ cᵢ fᵢ = ρu + F/2 (Guo), so ρu = Σ cᵢ fᵢ − F/2, F the force of
@@ -21,7 +46,8 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
     const std::span<const double> field = fl.force_field();
     linear = {0, 0, 0}, angular = {0, 0, 0};
     const bool any_solid = fl.fluid_cells() != g.interior_cells();
-    auto wrap = [&](int c, int a) { return periodic[a] ? ((c % n[a]) + n[a]) % n[a] : std::clamp(c, 0, n[a] - 1); };
+    // A global coordinate's cell on this fluid (clamped into it: prefetches only).
+    auto wrap = [&](int c, int a) { return std::clamp(place.local(c, a), 0, n[a] - 1); };
     // Only cells with φ > 0, i.e. |x − x_c| < R + ½, contribute: per row the x range that can
     // hold them (a superset; φ is still tested per cell, in the same ascending order as a walk
     // of the whole box, so the sums are unchanged).
@@ -63,12 +89,14 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
             prefetch_row(py, pz), next_row(py, pz);
             int xa, xb;
             if (!row_range(y, z, xa, xb)) continue;
-            if ((!periodic[1] && (y < 0 || y >= n[1])) || (!periodic[2] && (z < 0 || z >= n[2])))
-                continue;
-            const int yw = wrap(y, 1), zw = wrap(z, 2);
-            if (!periodic[0]) xa = std::max(xa, 0), xb = std::min(xb, n[0] - 1);
+            const int yw = place.local(y, 1), zw = place.local(z, 2);
+            if (yw < 0 || yw >= n[1] || zw < 0 || zw >= n[2]) continue;  // not this fluid's row
             for (int x0 = xa; x0 <= xb;) {
-                const int c0 = periodic[0] ? wrap(x0, 0) : x0;
+                const int c0 = place.local(x0, 0);
+                if (c0 < 0 || c0 >= n[0]) {  // outside the box, or another block's cell
+                    ++x0;
+                    continue;
+                }
                 const int len = std::min({xb - x0 + 1, n[0] - c0, kSeg});
                 const std::int64_t idx0 = g.index(c0, yw, zw), lin0 = g.linear(c0, yw, zw);
                 for (int k = 0; k < len; ++k) jx[k] = 0, jy[k] = 0, jz[k] = 0;
@@ -102,8 +130,10 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
 }
 
 template <class Real>
-void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::span<double> out) {
+void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodies,
+                         std::span<double> out, const BlockFrame& frame) {
     const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+    const Place place(fl, frame);
     std::fill(out.begin(), out.end(), 0.0);
     for (const Body& b : bodies) {
         for (int z = int(std::floor(b.x[2] - b.radius - 1)); z <= int(std::ceil(b.x[2] + b.radius + 1)); ++z)
@@ -114,8 +144,8 @@ void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodie
                     int c[3] = {x, y, z};
                     bool inside = true;
                     for (int a = 0; a < 3; ++a) {
-                        if (fl.face(lbm::Face(2 * a)).type == lbm::FaceType::periodic) c[a] = ((c[a] % n[a]) + n[a]) % n[a];
-                        else if (c[a] < 0 || c[a] >= n[a]) inside = false;
+                        c[a] = place.local(c[a], a);
+                        inside = inside && c[a] >= 0 && c[a] < n[a];
                     }
                     if (!inside) continue;
                     double& o = out[std::size_t(fl.grid().linear(c[0], c[1], c[2]))];
@@ -125,13 +155,29 @@ void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodie
 }
 
 template <class Real>
-void ResolvedCoupling::initialise(const lbm::Fluid<Real>& fl, std::span<const Body> bodies) {
-    lin_prev_.assign(bodies.size(), V3{0, 0, 0});
-    ang_prev_.assign(bodies.size(), V3{0, 0, 0});
+void ResolvedCoupling::enclosed(const lbm::Fluid<Real>& fl, std::span<const Body> bodies,
+                                std::vector<V3>& lin, std::vector<V3>& ang) const {
+    lin.assign(bodies.size(), V3{0, 0, 0});
+    ang.assign(bodies.size(), V3{0, 0, 0});
     const std::int64_t nb = std::int64_t(bodies.size());
+    const BlockFrame& frame = forcing_.frame();
 #pragma omp parallel for schedule(dynamic)
     for (std::int64_t b = 0; b < nb; ++b)
-        internal_momentum(fl, bodies[std::size_t(b)], lin_prev_[std::size_t(b)], ang_prev_[std::size_t(b)]);
+        internal_momentum(fl, bodies[std::size_t(b)], lin[std::size_t(b)], ang[std::size_t(b)],
+                          frame);
+    if (!frame.decomposed()) return;
+    // On a block: each block's part of every body, completed over the blocks.
+    std::vector<double> flat(6 * bodies.size());
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+        for (int a = 0; a < 3; ++a) flat[6 * b + a] = lin[b][a], flat[6 * b + 3 + a] = ang[b][a];
+    frame.sum(flat);
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+        for (int a = 0; a < 3; ++a) lin[b][a] = flat[6 * b + a], ang[b][a] = flat[6 * b + 3 + a];
+}
+
+template <class Real>
+void ResolvedCoupling::initialise(const lbm::Fluid<Real>& fl, std::span<const Body> bodies) {
+    enclosed(fl, bodies, lin_prev_, ang_prev_);
 }
 
 template <class Real>
@@ -140,28 +186,28 @@ void ResolvedCoupling::after_fluid(const lbm::Fluid<Real>& fl, std::span<const B
     if (lin_prev_.size() != bodies.size()) initialise(fl, bodies);
     const auto& F = forcing_.force_on_fluid();
     const auto& T = forcing_.torque_on_fluid();
-    const std::int64_t nb = std::int64_t(bodies.size());
-#pragma omp parallel for schedule(dynamic)
-    for (std::int64_t bi = 0; bi < nb; ++bi) {
-        const std::size_t b = std::size_t(bi);
+    if (internal) enclosed(fl, bodies, lin_now_, ang_now_);
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
         V3 f = b < F.size() ? -1.0 * F[b] : V3{0, 0, 0};
         V3 t = b < T.size() ? -1.0 * T[b] : V3{0, 0, 0};
         if (internal) {
-            V3 lin, ang;
-            internal_momentum(fl, bodies[b], lin, ang);
-            f += lin - lin_prev_[b];
-            t += ang - ang_prev_[b];
-            lin_prev_[b] = lin, ang_prev_[b] = ang;
+            f += lin_now_[b] - lin_prev_[b];
+            t += ang_now_[b] - ang_prev_[b];
+            lin_prev_[b] = lin_now_[b], ang_prev_[b] = ang_now_[b];
         }
         force[b] = f, torque[b] = t;
     }
 }
 
-#define BRIDGELB_IBM_INST(R)                                                                              \
-    template void internal_momentum<R>(const lbm::Fluid<R>&, const Body&, V3&, V3&);                     \
-    template void fill_solid_fraction<R>(const lbm::Fluid<R>&, std::span<const Body>, std::span<double>); \
-    template void ResolvedCoupling::initialise<R>(const lbm::Fluid<R>&, std::span<const Body>);          \
-    template void ResolvedCoupling::after_fluid<R>(const lbm::Fluid<R>&, std::span<const Body>,         \
+#define BRIDGELB_IBM_INST(R)                                                                    \
+    template void internal_momentum<R>(const lbm::Fluid<R>&, const Body&, V3&, V3&,             \
+                                       const BlockFrame&);                                      \
+    template void fill_solid_fraction<R>(const lbm::Fluid<R>&, std::span<const Body>,           \
+                                         std::span<double>, const BlockFrame&);                 \
+    template void ResolvedCoupling::enclosed<R>(const lbm::Fluid<R>&, std::span<const Body>,    \
+                                                std::vector<V3>&, std::vector<V3>&) const;      \
+    template void ResolvedCoupling::initialise<R>(const lbm::Fluid<R>&, std::span<const Body>); \
+    template void ResolvedCoupling::after_fluid<R>(const lbm::Fluid<R>&, std::span<const Body>, \
                                                    std::span<V3>, std::span<V3>, bool);
 BRIDGELB_IBM_INST(double)
 BRIDGELB_IBM_INST(float)

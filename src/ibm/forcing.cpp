@@ -30,6 +30,7 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
     const std::size_t ne = nm * std::size_t(stride_);
     for (auto* v : {&mx_, &mub_, &mf_, &dfm_}) v->resize(nm);
     mdv_.resize(nm), mrho_.resize(nm);
+    if (frame_.decomposed()) grow(partial_, 3 * nm);
     m_lin_.resize(ne), m_w_.resize(ne), m_slot_.resize(ne);
     // Slot buffers: at most one slot per stencil entry, and one more: the dummy slot (ρ = 1,
     // u = 0, weight 0) that dropped entries point at.
@@ -50,17 +51,21 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
 
 MultiDirectForcing::Gain MultiDirectForcing::gain() const {
     const std::size_t nm = mx_.size(), W3 = std::size_t(stride_);
-    // S_c = Σ_m w_mc ΔV_m per stencil slot, then the row sums Σ_c w_mc S_c per marker.
+    // S_c = Σ_m w_mc ΔV_m per stencil slot, then the row sums Σ_c w_mc S_c per marker. On a
+    // block each slot is an own cell, whose S_c is whole; the rows are completed over the blocks.
     std::vector<double> sc(std::size_t(ns_) + 1, 0.0);
     for (std::size_t m = 0; m < nm; ++m)
         for (std::size_t k = m * W3; k < (m + 1) * W3; ++k) sc[std::size_t(m_slot_[k])] += m_w_[k] * mdv_[m];
+    std::vector<double> rows(nm, 0.0);
+    for (std::size_t m = 0; m < nm; ++m)
+        for (std::size_t k = m * W3; k < (m + 1) * W3; ++k)
+            rows[m] += m_w_[k] * sc[std::size_t(m_slot_[k])];
+    if (frame_.decomposed()) frame_.sum(rows);
     Gain g;
     std::size_t b = 0;
     for (std::size_t m = 0; m < nm; ++m) {
         while (b + 1 < body_first_.size() && body_first_[b + 1] <= m) ++b;
-        double row = 0;
-        for (std::size_t k = m * W3; k < (m + 1) * W3; ++k) row += m_w_[k] * sc[std::size_t(m_slot_[k])];
-        if (row > g.value) g.value = row, g.body = int(b);
+        if (rows[m] > g.value) g.value = rows[m], g.body = int(b);
     }
     return g;
 }
@@ -105,6 +110,21 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         lo[a] = fl.face(Face(2 * a)).type, hi[a] = fl.face(Face(2 * a + 1)).type;
         periodic[a] = lo[a] == FaceType::periodic;
     }
+    // The global lattice (a block's: cells N, periodic axes, this block's first cell blo);
+    // stencils are placed there and wrapped on its periodic axes, then taken on this block.
+    const bool dec = frame_.decomposed();
+    if (dec && p_.measure_slip)
+        throw InputError(
+            "ibm: the marker slip is measured on one lattice only, not on a decomposed one (run "
+            "the validation on one rank)");
+    int N[3], blo[3];
+    bool gper[3];
+    for (int a = 0; a < 3; ++a) {
+        const bool given = frame_.global[std::size_t(a)] > 0;
+        N[a] = given ? frame_.global[std::size_t(a)] : n[a];
+        gper[a] = given ? frame_.periodic[std::size_t(a)] : periodic[a];
+        blo[a] = frame_.lo[std::size_t(a)];
+    }
     const auto body = fl.body_force();
     const Real* pop = fl.raw_populations().data();  // f*_q(x) at fl.slot(q, grid.index(x, y, z))
     std::int64_t off[Q], loff[Q];  // the cell x − c_q: padded index, interior linear index
@@ -130,11 +150,13 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             u += m_w_[k] * cu_[std::size_t(m_slot_[k])];
         return u;
     };
-    auto update_marker = [&](std::int64_t m) {  // one sweep's marker force
-        const V3 df = (2.0 * mrho_[std::size_t(m)]) * (mub_[std::size_t(m)] - interpolate(m));
+    auto force_marker = [&](std::int64_t m, const V3& u) {  // one sweep's marker force
+        const V3 df = (2.0 * mrho_[std::size_t(m)]) * (mub_[std::size_t(m)] - u);
         mf_[std::size_t(m)] += df;
         dfm_[std::size_t(m)] = mdv_[std::size_t(m)] * df;
     };
+    auto update_marker = [&](std::int64_t m) { force_marker(m, interpolate(m)); };
+    double* part = dec ? partial_.data() : nullptr;  // on a block: the sums to complete
     // Slip after `at` sweeps; called by every thread of the team after a barrier. Per-thread
     // partial sums, combined in thread order.
     auto measure = [&](int at, int T, int t) {
@@ -194,7 +216,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                     for (int k = 0; k < W; ++k) {
                         int c = s0 + k;
                         phi[a][k] = delta1d(p_.kernel, X[a] - c);
-                        if (periodic[a]) c = ((c % n[a]) + n[a]) % n[a];
+                        if (gper[a]) c = ((c % N[a]) + N[a]) % N[a];
+                        c -= blo[a];  // on this block's cells (a block: others are elsewhere)
                         ok[a][k] = c >= 0 && c < n[a] && phi[a][k] > 0;
                         c0[a][k] = c;
                     }
@@ -229,7 +252,9 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                             wsum += w;
                         }
                     }
-                if (wsum > 0)
+                if (dec)  // this block's part of the total: normalised once completed (phase 4)
+                    part[2 * m] = wsum;
+                else if (wsum > 0)
                     for (int k = 0; k < W3; ++k) m_w_[first + std::size_t(k)] /= wsum;
                 ++m;
             }
@@ -389,8 +414,9 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                 const int x = int(lin % n[0]), y = int((lin / n[0]) % n[1]),
                           z = int(lin / (std::int64_t(n[0]) * n[1]));
                 for (int q = 0; q < Q; ++q) {
-                    int c[3] = {x - cx[q], y - cy[q], z - cz[q]};
-                    bool wall = false, open = false;
+                    const int u[3] = {x - cx[q], y - cy[q], z - cz[q]};
+                    int c[3] = {u[0], u[1], u[2]};
+                    bool wall = false, open = false, across = false;
                     for (int a = 0; a < 3; ++a) {
                         if (c[a] >= 0 && c[a] < n[a]) continue;
                         const FaceType ft = c[a] < 0 ? lo[a] : hi[a];
@@ -398,10 +424,20 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                             c[a] = (c[a] + n[a]) % n[a];
                         else if (ft == FaceType::wall)
                             wall = true;
+                        else if (ft == FaceType::halo)
+                            across = true;
                         else
                             open = true;
                     }
-                    if (wall || (!open && any_solid && !fl.is_fluid(c[0], c[1], c[2])))
+                    if (across && !wall && !open) {
+                        // A neighbouring block's cell: its f*_q is in the ghost slot at the
+                        // unwrapped place (the halo exchange before apply() filled it), unless
+                        // that cell is solid (lbm::Fluid::halo_flags, at the wrapped place).
+                        if (fl.halo_flags()[std::size_t(g.index(c[0], c[1], c[2]))] != lbm::kFluid)
+                            src.push_back(fl.slot(opp[q], idx));
+                        else
+                            src.push_back(fl.slot(q, g.index(u[0], u[1], u[2])));
+                    } else if (wall || (!open && any_solid && !fl.is_fluid(c[0], c[1], c[2])))
                         src.push_back(fl.slot(opp[q], idx));  // halfway bounce-back (resting wall)
                     else if (open)
                         src.push_back(fl.slot(q, idx));  // open face: zero-gradient estimate
@@ -446,8 +482,27 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                 m_slot_[k] = sl;
                 r += m_w_[k] * crho_[std::size_t(sl)];
             }
+            if (dec) {
+                part[2 * m + 1] = r;  // Σ w ρ with this block's raw weights
+                continue;
+            }
             mrho_[std::size_t(m)] = r > 0 ? r : 1.0;
             if (!slip) update_marker(m);
+        }
+        // On a block: the weights' totals and Σ w ρ completed over the blocks (the implicit
+        // barrier above: every marker's part is in), then the weights normalised.
+        if (dec) {
+#pragma omp master
+            frame_.sum(std::span<double>(part, std::size_t(2 * nm)));
+#pragma omp barrier
+#pragma omp for schedule(static)
+            for (std::int64_t m = 0; m < nm; ++m) {
+                const double wsum = part[2 * m], r = wsum > 0 ? part[2 * m + 1] / wsum : 0.0;
+                if (wsum > 0)
+                    for (std::size_t k = std::size_t(m * W3); k < std::size_t((m + 1) * W3); ++k)
+                        m_w_[k] /= wsum;
+                mrho_[std::size_t(m)] = r > 0 ? r : 1.0;
+            }
         }
 #pragma omp master
         t3 = clock::now();
@@ -460,7 +515,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         const int pz_lo = int(clo / plane), pz_hi = chi > clo ? int((chi - 1) / plane) : -1;
         auto reaches = [&](std::int64_t b) {
             for (int z = bz_[2 * std::size_t(b)]; z <= bz_[2 * std::size_t(b) + 1]; ++z) {
-                const int zw = periodic[2] ? ((z % n[2]) + n[2]) % n[2] : z;
+                const int zw = (gper[2] ? ((z % N[2]) + N[2]) % N[2] : z) - blo[2];
                 if (zw >= pz_lo && zw <= pz_hi) return true;
             }
             return false;
@@ -494,7 +549,19 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         //    then the spread.
         for (int sweep = 0; sweep < sweeps; ++sweep) {
             if (slip) measure(sweep, T, t);
-            if (sweep > 0 || slip) {
+            if (dec) {  // the interpolated velocities completed over the blocks
+#pragma omp for schedule(static)
+                for (std::int64_t m = 0; m < nm; ++m) {
+                    const V3 u = interpolate(m);
+                    for (int a = 0; a < 3; ++a) part[3 * m + a] = u[a];
+                }
+#pragma omp master
+                frame_.sum(std::span<double>(part, std::size_t(3 * nm)));
+#pragma omp barrier
+#pragma omp for schedule(static)
+                for (std::int64_t m = 0; m < nm; ++m)
+                    force_marker(m, V3{part[3 * m], part[3 * m + 1], part[3 * m + 2]});
+            } else if (sweep > 0 || slip) {
 #pragma omp for schedule(static)
                 for (std::int64_t m = 0; m < nm; ++m) update_marker(m);
             }

@@ -43,6 +43,9 @@ namespace bridgelb::ibm {
 class ResolvedCoupling {
 public:
     explicit ResolvedCoupling(ForcingParams p = {}) : forcing_(p) {}
+    /// On a block of a decomposed lattice (forcing.hpp): the forcing's and the enclosed
+    /// momentum's frame; every call below is then collective.
+    void set_frame(BlockFrame f) { forcing_.set_frame(std::move(f)); }
     MultiDirectForcing& forcing() { return forcing_; }
     const MultiDirectForcing& forcing() const { return forcing_; }
 
@@ -71,8 +74,13 @@ public:
     }
 
 private:
-    MultiDirectForcing forcing_;
-    std::vector<V3> lin_prev_, ang_prev_;
+  /// Enclosed linear and angular momentum of every body (completed over the blocks).
+  template <class Real>
+  void enclosed(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::vector<V3>& lin,
+                std::vector<V3>& ang) const;
+
+  MultiDirectForcing forcing_;
+  std::vector<V3> lin_prev_, ang_prev_, lin_now_, ang_now_;
 };
 
 }  // namespace bridgelb::ibm

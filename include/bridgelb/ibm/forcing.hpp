@@ -28,13 +28,23 @@
 // (Fluid::slot(q, grid.index(x, y, z)), a neighbour by a constant offset for cells with fluid
 // all round); those cells are gathered into runs of consecutive cells, summed one population
 // array at a time in unit-stride (SIMD) loops, each cell's sum over q in the same order as a
-// cell-by-cell walk (so the moments do not depend on the grouping). The whole call is one OpenMP parallel
-// region whose phases synchronise only where one reads what another thread wrote; buffers only
-// grow, and a cell-mark map with an epoch counter needs no clearing, so a call allocates
+// cell-by-cell walk (so the moments do not depend on the grouping). The whole call is one OpenMP
+// parallel region whose phases synchronise only where one reads what another thread wrote; buffers
+// only grow, and a cell-mark map with an epoch counter needs no clearing, so a call allocates
 // nothing and touches no O(box) array except one byte scan of the marks.
 //
 // apply() owns the cells it touches: it zeroes the field where it wrote last time, then adds.
+//
+// On a block of a decomposed lattice (BlockFrame, MPI ranks): every rank holds every body and
+// evaluates every marker's stencil in the global lattice's coordinates, keeping the entries on
+// its own cells. A marker's stencil sums (its weights' total, ρ and each sweep's interpolated
+// velocity) are then partial, and one element-wise sum over the ranks per phase completes them
+// (1 + N_s per call), so each rank holds every marker's force and the per-body sums of one
+// rank; each rank spreads onto its own cells. The predictor reads the cells across a cut from
+// the ghost slots the halo exchange fills (the caller exchanges before apply()).
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -51,6 +61,19 @@ struct Body {
     V3 v{0, 0, 0};  ///< translational velocity
     V3 w{0, 0, 0};  ///< angular velocity
     double radius = 0;
+};
+
+/// Where the fluid a call works on lies in the global lattice (plain data). Bodies stay in the
+/// global lattice's coordinates; cell (x, y, z) of the fluid is the global cell lo + (x, y, z).
+/// The default frame is the whole lattice: the fluid itself.
+struct BlockFrame {
+    std::array<int, 3> lo{0, 0, 0};
+    std::array<int, 3> global{0, 0, 0};                 ///< global cells per axis; 0: the fluid's
+    std::array<bool, 3> periodic{false, false, false};  ///< the global lattice's periodic axes
+    /// Element-wise sum over the blocks, in place, the same bits on every block (collective,
+    /// parallel::sum_each); empty on one block.
+    std::function<void(std::span<double>)> sum;
+    bool decomposed() const { return bool(sum); }
 };
 
 struct ForcingParams {
@@ -81,6 +104,10 @@ class MultiDirectForcing {
 public:
     explicit MultiDirectForcing(ForcingParams p = {});
     const ForcingParams& params() const { return p_; }
+    /// The block the fluids given to apply() are (default: the whole lattice). On a block,
+    /// apply() and gain() are collective and the slip is not measured (InputError).
+    void set_frame(BlockFrame f) { frame_ = std::move(f); }
+    const BlockFrame& frame() const { return frame_; }
 
     /// Computes the IB force for the coming step and adds it to fl.force_field() (enabled if
     /// needed; the cells it wrote the call before are cleared first). Bodies are taken at
@@ -100,7 +127,8 @@ public:
     /// A = I diag(ΔV) Iᵀ (I the normalised interpolation weights), which diverges when an
     /// eigenvalue of A exceeds 2. The bound returned is the largest Gershgorin row sum of A and
     /// the body owning that marker. Free markers give ≈ 1; markers whose stencils are cut by a
-    /// wall or shared with another body's markers give more. Computed on demand (diagnosis).
+    /// wall or shared with another body's markers give more. Computed on demand (diagnosis;
+    /// collective on a block).
     struct Gain {
         double value = 0;
         int body = -1;
@@ -117,6 +145,8 @@ private:
     void prepare(std::int64_t cells, int threads);
 
     ForcingParams p_;
+    BlockFrame frame_;
+    std::vector<double> partial_;       // on a block: per marker, the stencil sums to complete
     std::vector<MarkerShell> shells_;   // one per body (rebuilt when the radius changes)
     // markers
     std::vector<V3> mx_, mub_, mf_;      // position, rigid-body velocity, accumulated force

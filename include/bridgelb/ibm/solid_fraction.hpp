@@ -25,12 +25,15 @@ inline double cell_solid_fraction(double distance_from_centre, double radius) {
 }
 
 /// Linear and angular (about the centre) momentum of the lattice fluid inside a body:
-/// Σ φ ρ u and Σ φ (x − x_c) × ρ u over fluid cells, periodic faces wrapped.
+/// Σ φ ρ u and Σ φ (x − x_c) × ρ u over fluid cells, periodic faces wrapped. On a block
+/// (frame): the sums over the block's cells, the body in the global lattice's coordinates.
 template <class Real>
-void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3& angular);
+void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3& angular,
+                       const BlockFrame& frame = {});
 
 /// Solid fraction of all bodies per interior cell (x fastest), clamped to 1 where bodies overlap.
 template <class Real>
-void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodies, std::span<double> out);
+void fill_solid_fraction(const lbm::Fluid<Real>& fl, std::span<const Body> bodies,
+                         std::span<double> out, const BlockFrame& frame = {});
 
 }  // namespace bridgelb::ibm

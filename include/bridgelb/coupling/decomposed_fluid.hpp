@@ -1,0 +1,49 @@
+#pragma once
+// A coupler's questions to its fluid when the lattice is decomposed over MPI ranks (the
+// FluidSetup's block), answered the same on every rank: what crosses a face, whether the run is
+// healthy, the pressure of the whole box, the cell holding a point, the summary's rank figures.
+// One implementation for the couplers that run on ranks (unresolved and resolved); on one rank
+// each is the lattice's own answer. The collective ones say so.
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "bridgelb/core/vec3.hpp"
+#include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/lbm/fluid.hpp"
+#include "bridgelb/parallel/halo.hpp"
+#include "bridgelb/units/converter.hpp"
+
+namespace bridgelb::coupling {
+
+inline bool decomposed(const FluidSetup& fs) {
+    return fs.decomposition.ranks() > 1;
+}
+
+/// Volume flux out through a face of the global box (m³/s, > 0 leaving), the blocks on the
+/// face's plane adding their part in rank order. Collective on ranks.
+double outflow_through(const FluidSetup& fs, const units::Converter& conv, int face);
+
+/// The lattice's health; on ranks the first rank's failing cell (global coordinates), the same
+/// answer on every rank. Collective on ranks.
+lbm::Health health_of(const FluidSetup& fs, double u_limit);
+
+/// Pressure and flags of the whole lattice on every rank (each block placed by its rank: an
+/// exact sum and an or, every cell being one rank's). Collective on ranks.
+void pressure_of_all(const FluidSetup& fs, const units::Converter& conv,
+                     std::vector<double>& pressure, std::vector<std::uint8_t>& flags);
+
+/// This block's fluid cell holding the point x (m; origin: the lattice's first corner), none
+/// when the point lies on another block, outside the box or in a solid cell.
+std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3& origin, double dx,
+                                                const Vec3& x);
+
+/// The summary's populations digest (equal across rank counts when the populations are, bit
+/// for bit) and, on ranks, the rank grid and the halo's bytes and seconds per step (the halo
+/// exchanged `per_step` times a step). Collective on ranks.
+void summarise_lattice(nlohmann::json& j, const FluidSetup& fs,
+                       const parallel::HaloExchange<lbm::Fluid<double>>* halo, int per_step = 1);
+
+}  // namespace bridgelb::coupling

@@ -287,16 +287,25 @@ void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d
     }
 }
 
-int checkpoint_command(const std::string& action, const std::vector<std::string>& files) {
+int checkpoint_command(const std::string& action, const std::vector<std::string>& files,
+                       double tolerance, const std::vector<std::string>& parts) {
     const std::size_t want = action == "compare" ? 2 : 1;
+    if ((tolerance != 0 || !parts.empty()) && action != "compare")
+        throw InputError("checkpoint --tolerance and --part: apply to compare only; drop them");
     if (files.size() != want)
         throw InputError(
             fmt::format("checkpoint {}: give {} file{}", action, want, want == 1 ? "" : "s"));
     if (action == "compare") {
-        auto diff = io::compare_checkpoints(files[0], files[1]);
+        io::CompareReport report;
+        auto diff = io::compare_checkpoints(files[0], files[1], tolerance, &report, parts);
         for (auto& d : diff) std::cout << d << "\n";
-        std::cout << (diff.empty() ? "identical (bitwise)\n"
-                                   : fmt::format("{} difference(s)\n", diff.size()));
+        if (tolerance > 0)
+            std::cout << fmt::format(
+                "largest difference: {:.3g} of its dataset's largest |value|{}\n", report.largest,
+                report.largest_at.empty() ? "" : " (" + report.largest_at + ")");
+        std::cout << (!diff.empty()   ? fmt::format("{} difference(s)\n", diff.size())
+                      : tolerance > 0 ? fmt::format("identical within {:g}\n", tolerance)
+                                      : std::string("identical (bitwise)\n"));
         return diff.empty() ? 0 : 1;
     }
     io::CheckpointReader r(files[0]);

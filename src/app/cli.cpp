@@ -196,6 +196,13 @@ int main(int argc, char** argv) {
     std::vector<std::string> ckpt_files;
     ckpt->add_option("action", ckpt_action, "info, case or compare")->required();
     ckpt->add_option("files", ckpt_files, "checkpoint file(s)")->required();
+    double ckpt_tolerance = 0;
+    ckpt->add_option("--tolerance", ckpt_tolerance,
+                     "compare: floating-point values may differ by this fraction of their "
+                     "dataset's largest |value| (0: bitwise)");
+    std::vector<std::string> ckpt_parts;
+    ckpt->add_option("--part", ckpt_parts,
+                     "compare: only these parts of the files (driver, dem, coupling, ...)");
 
     try {
         app.parse(argc, argv);
@@ -216,7 +223,7 @@ int main(int argc, char** argv) {
             std::cout << config::to_markdown(config::schema());
             return 0;
         }
-        if (*ckpt) return checkpoint_command(ckpt_action, ckpt_files);
+        if (*ckpt) return checkpoint_command(ckpt_action, ckpt_files, ckpt_tolerance, ckpt_parts);
         if (*cdrag) {
             // the two forms take different options: one given to the other form would do nothing
             const bool mouth =

@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -415,13 +417,43 @@ h5::Location CheckpointReader::part(const std::string& name) const {
 
 namespace {
 
+// With a tolerance (floating-point datasets): the values may differ by tol × the dataset's
+// largest magnitude in either file; the largest such relative difference is kept in `worst`.
+struct Tolerance {
+    double rel = 0;
+    double worst = 0;
+    std::string worst_at;
+};
+
 template <class T>
 bool same_bits(const h5::Location& a, const h5::Location& b, const std::string& name,
-               std::string& detail) {
+               std::string& detail, Tolerance& tol, const std::string& full) {
     const auto x = a.read<T>(name), y = b.read<T>(name);
     if (x.size() != y.size()) {
         detail = fmt::format("{} vs {} values", x.size(), y.size());
         return false;
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+        if (tol.rel > 0) {
+            double scale = 0, worst = 0;
+            std::size_t count = 0, first = x.size();
+            for (std::size_t i = 0; i < x.size(); ++i)
+                scale = std::max({scale, std::abs(double(x[i])), std::abs(double(y[i]))});
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                const double d = std::abs(double(x[i]) - double(y[i]));
+                // NaN in one file only, or a difference beyond the tolerance
+                const bool nan = std::isnan(double(x[i])) != std::isnan(double(y[i]));
+                if (nan || d > tol.rel * scale) count += 1, first = std::min(first, i);
+                if (scale > 0 && d / scale > worst) worst = d / scale;
+            }
+            if (worst > tol.worst) tol.worst = worst, tol.worst_at = full;
+            if (count == 0) return true;
+            detail = fmt::format(
+                "{} of {} values differ by more than {:g} of the largest |value| {:.6g}, first "
+                "at [{}]: {:.17g} vs {:.17g}",
+                count, x.size(), tol.rel, scale, first, double(x[first]), double(y[first]));
+            return false;
+        }
     }
     for (std::size_t i = 0; i < x.size(); ++i)
         if (std::memcmp(&x[i], &y[i], sizeof(T)) != 0) {
@@ -439,7 +471,8 @@ bool same_bits(const h5::Location& a, const h5::Location& b, const std::string& 
     return true;
 }
 
-void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<std::string>& out) {
+void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<std::string>& out,
+                    Tolerance& tol) {
     static const std::vector<std::string> skip = {"/driver/case_text", "/driver/case_file",
                                                   "/driver/overrides"};
     const auto na = a.children(), nb = b.children();
@@ -458,7 +491,7 @@ void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<st
             continue;
         }
         if (a.is_group(n)) {
-            compare_groups(a.group(n), b.group(n), out);
+            compare_groups(a.group(n), b.group(n), out, tol);
             continue;
         }
         const std::string ta = a.element_type(n), tb = b.element_type(n);
@@ -469,13 +502,13 @@ void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<st
         std::string detail;
         bool same = true;
         if (ta == "float64")
-            same = same_bits<double>(a, b, n, detail);
+            same = same_bits<double>(a, b, n, detail, tol, full);
         else if (ta == "float32")
-            same = same_bits<float>(a, b, n, detail);
+            same = same_bits<float>(a, b, n, detail, tol, full);
         else if (ta == "int64")
-            same = same_bits<std::int64_t>(a, b, n, detail);
+            same = same_bits<std::int64_t>(a, b, n, detail, tol, full);
         else if (ta == "uint8")
-            same = same_bits<std::uint8_t>(a, b, n, detail);
+            same = same_bits<std::uint8_t>(a, b, n, detail, tol, full);
         else
             detail = "unsupported element type", same = false;
         if (!same) out.push_back(full + ": " + detail);
@@ -492,10 +525,30 @@ void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<st
 
 }  // namespace
 
-std::vector<std::string> compare_checkpoints(const std::string& a, const std::string& b) {
+std::vector<std::string> compare_checkpoints(const std::string& a, const std::string& b,
+                                             double tolerance, CompareReport* report,
+                                             const std::vector<std::string>& parts) {
+    if (!(tolerance >= 0) || tolerance >= 1)
+        throw InputError(fmt::format(
+            "checkpoint compare --tolerance {:g}: give a relative tolerance in [0, 1), e.g. 1e-9 "
+            "(0: bitwise)",
+            tolerance));
     CheckpointReader ra(a), rb(b);
     std::vector<std::string> out;
-    compare_groups(ra.file(), rb.file(), out);
+    Tolerance tol{tolerance, 0.0, {}};
+    if (parts.empty()) {
+        compare_groups(ra.file(), rb.file(), out, tol);
+    } else {
+        for (const auto& p : parts) {
+            for (const auto* r : {&ra, &rb})
+                if (!r->has(p) || !r->file().is_group(p))
+                    throw InputError(fmt::format(
+                        "checkpoint compare --part {}: '{}' has no such part (it has: {})", p,
+                        r->path(), fmt::join(r->file().children(), ", ")));
+            compare_groups(ra.part(p), rb.part(p), out, tol);
+        }
+    }
+    if (report) report->largest = tol.worst, report->largest_at = tol.worst_at;
     return out;
 }
 

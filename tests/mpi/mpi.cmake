@@ -103,19 +103,6 @@ bridgelb_mpi_restart_test(powerlaw_slot_single ${CMAKE_CURRENT_SOURCE_DIR}/check
 # The thermal lattice's populations per cell restart the same way (its digest compared too).
 bridgelb_mpi_restart_test(thermal_slot ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/thermal_slot.toml 15)
 
-# What is not decomposed yet is refused on more than one rank, naming what to change.
-foreach(refusal "coupled|${CMAKE_SOURCE_DIR}/cases/quickstart.toml|simulation.mode = \"resolved\" is not decomposed over MPI ranks yet")
-  string(REPLACE "|" ";" r "${refusal}")
-  list(GET r 0 what)
-  list(GET r 1 case)
-  list(GET r 2 expect)
-  add_test(NAME mpi.refuses_${what}
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${case}
-                   --out ${MPI_WORK}/refuses_${what} --quiet)
-  set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
-endforeach()
-
 # The dry DEM on several ranks (docs/validation.md, "MPI"): the 200-grain settling box of the
 # checkpoint tests without its injector (4 000 steps, Hertz, history, CDT rolling, sJKR cohesion
 # from the activation at 0.5 ms, expanding grains) on 2 and 4 ranks with the automatic grid and
@@ -244,6 +231,27 @@ bridgelb_mpi_restart_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.tom
 bridgelb_mpi_restart_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 96
   STAGES 2 4 1 DIGEST populations_digest grains_digest SUMMARY_KEYS grains
   SETS simulation.end_time=0)
+
+# The resolved coupled mode on several ranks (docs/validation.md, "MPI: the resolved mode"):
+# the fluid cut into blocks, every rank holding every grain, the immersed boundary's per-marker
+# and per-grain sums completed over the ranks in another order than one rank adds them, so a
+# run is the one-rank run to round-off (tests/mpi/resolved_ranks.cmake: the grains of the
+# checkpoint at step EVERY within TOLERANCE of each dataset's largest value). The quickstart to
+# 20 ms (480 steps: the pill and 4 grains injected, Bouzidi walls, pressure faces, power-law
+# mud, lubrication; grains across the cuts) on 2 (1x1x2) and 2x2x1 ranks; measured 1.6e-12.
+function(bridgelb_mpi_resolved_test name case configs every tolerance)
+  cmake_parse_arguments(M "" "" "SETS" ${ARGN})
+  string(REPLACE ";" "," sets "${M_SETS};simulation.name=${name}")
+  add_test(NAME mpi.${name}
+           COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DCASE=${case} -DNAME=${name} -DCONFIGS=${configs} -DEVERY=${every}
+                   -DTOLERANCE=${tolerance} -DSETS=${sets}
+                   -DWORKDIR=${MPI_WORK}/${name} -P ${MPI_DIR}/resolved_ranks.cmake)
+  set_tests_properties(mpi.${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+bridgelb_mpi_resolved_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 480 1e-9
+                           SETS simulation.end_time=0.02 output.particles=false)
 
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
 add_test(NAME mpi.unresolved_frames

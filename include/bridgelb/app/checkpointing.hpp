@@ -127,7 +127,9 @@ std::string restored_pvd_entries(const Checkpointing& ck);
 
 /// `bridgelb checkpoint info FILE` (step, time, mode, case, version, parts), `case FILE` (the
 /// stored case text), `compare A B` (bitwise, exit 1 listing what differs).
-int checkpoint_command(const std::string& action, const std::vector<std::string>& files);
+/// tolerance and parts (compare): io::compare_checkpoints's; 0 and none: bitwise, every part.
+int checkpoint_command(const std::string& action, const std::vector<std::string>& files,
+                       double tolerance = 0, const std::vector<std::string>& parts = {});
 
 /// On restart, a CSV monitor keeps its header and the rows whose `column` (0: the first) is ≤
 /// `upto` (rows a killed run wrote after its last checkpoint are dropped); rewritten atomically.

@@ -144,7 +144,17 @@ class CheckpointReader {
 /// Compares two checkpoints dataset by dataset, bitwise, in every group; returns one line per
 /// difference (empty: identical). Skipped: /driver's case text, case file, overrides and
 /// version (a restarted run may be given another run length on the command line).
-std::vector<std::string> compare_checkpoints(const std::string& a, const std::string& b);
+/// tolerance > 0: floating-point values may differ by that fraction of their dataset's largest
+/// magnitude (runs on other rank counts, whose sums are added in another order); integers and
+/// bytes still bitwise. The report gets the largest such relative difference and its dataset.
+/// parts: only these top-level parts (e.g. "dem"); empty: all.
+struct CompareReport {
+    double largest = 0;
+    std::string largest_at;
+};
+std::vector<std::string> compare_checkpoints(const std::string& a, const std::string& b,
+                                             double tolerance = 0, CompareReport* report = nullptr,
+                                             const std::vector<std::string>& parts = {});
 
 /// Checkpoint files of one run in `folder`: "<name>_step<NNNNNNNNNN>.h5", oldest first.
 std::vector<std::string> list_checkpoints(const std::string& folder, const std::string& name);

@@ -260,10 +260,6 @@ void Heat::step(const lbm::Fluid<double>& fluid) {
         throw RunError(
             "thermal step: the fluid writes no velocity field (enable_velocity_field was not "
             "called)");
-    if (decomposed_ && advective_form_)
-        throw RunError(
-            "thermal step: the resolved mode's advective form is not decomposed over MPI ranks; "
-            "run it on one rank");
     // The porous fluid's superficial U is not divergence-free where the void fraction changes
     // (∇·U = −∂ε/∂t as grains move), nor is the velocity the immersed boundary forces around a
     // resolved grain (its smeared forcing moves mud across the surface): advected in

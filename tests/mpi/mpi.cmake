@@ -68,9 +68,10 @@ bridgelb_mpi_test(thermal_wellbore ${CMAKE_SOURCE_DIR}/cases/fluid/slot_flow.tom
 # Options: STAGES (default 1;2;4;1; "NP:AxBxC" a rank grid), RUN_NAME (simulation.name, default
 # the test's name), AGAIN (a stage run twice, its checkpoints compared), LENGTH_KEY and
 # LENGTH_SUFFIX (the dry DEM's run length is a time), DIGEST (summary digests, default
-# populations_digest), SUMMARY_KEYS (summary entries that must agree too), SETS.
+# populations_digest), SUMMARY_KEYS (summary entries that must agree too), TOLERANCE and PARTS
+# (compare the last checkpoint with the straight run's within a tolerance instead), SETS.
 function(bridgelb_mpi_restart_test name case every)
-  cmake_parse_arguments(M "" "RUN_NAME;AGAIN;LENGTH_KEY;LENGTH_SUFFIX" "SETS;STAGES;DIGEST;SUMMARY_KEYS" ${ARGN})
+  cmake_parse_arguments(M "" "RUN_NAME;AGAIN;LENGTH_KEY;LENGTH_SUFFIX;TOLERANCE" "SETS;STAGES;DIGEST;SUMMARY_KEYS;PARTS" ${ARGN})
   if(NOT M_STAGES)
     set(M_STAGES 1 2 4 1)
   endif()
@@ -78,12 +79,12 @@ function(bridgelb_mpi_restart_test name case every)
     set(M_RUN_NAME ${name})
   endif()
   set(opt)
-  foreach(o AGAIN LENGTH_KEY LENGTH_SUFFIX)
+  foreach(o AGAIN LENGTH_KEY LENGTH_SUFFIX TOLERANCE)
     if(DEFINED M_${o})
       list(APPEND opt -D${o}=${M_${o}})
     endif()
   endforeach()
-  foreach(o SETS STAGES DIGEST SUMMARY_KEYS)
+  foreach(o SETS STAGES DIGEST SUMMARY_KEYS PARTS)
     string(REPLACE ";" "\;" v "${M_${o}}")
     list(APPEND opt "-D${o}=${v}")
   endforeach()
@@ -240,18 +241,33 @@ bridgelb_mpi_restart_test(unresolved_settling ${MPI_DIR}/unresolved_settling.tom
 # 20 ms (480 steps: the pill and 4 grains injected, Bouzidi walls, pressure faces, power-law
 # mud, lubrication; grains across the cuts) on 2 (1x1x2) and 2x2x1 ranks; measured 1.6e-12.
 function(bridgelb_mpi_resolved_test name case configs every tolerance)
-  cmake_parse_arguments(M "" "" "SETS" ${ARGN})
+  cmake_parse_arguments(M "" "" "SETS;PARTS" ${ARGN})
   string(REPLACE ";" "," sets "${M_SETS};simulation.name=${name}")
+  if(NOT M_PARTS)
+    set(M_PARTS dem)
+  endif()
+  string(REPLACE ";" "," parts "${M_PARTS}")
   add_test(NAME mpi.${name}
            COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                    -DCASE=${case} -DNAME=${name} -DCONFIGS=${configs} -DEVERY=${every}
-                   -DTOLERANCE=${tolerance} -DSETS=${sets}
+                   -DTOLERANCE=${tolerance} -DSETS=${sets} -DPARTS=${parts}
                    -DWORKDIR=${MPI_WORK}/${name} -P ${MPI_DIR}/resolved_ranks.cmake)
   set_tests_properties(mpi.${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()
 bridgelb_mpi_resolved_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 480 1e-9
                            SETS simulation.end_time=0.02 output.particles=false)
+# With the mud's temperature (hot fracture faces; the advective form's ∇·U across the cuts,
+# the grains heated from six samples outside each): the grains and the D3Q7 populations
+# (measured 5.8e-13 and 4.8e-16 on 2 ranks).
+bridgelb_mpi_resolved_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:1x2x2 240 1e-9
+                           SETS simulation.end_time=0.01 output.particles=false ${pour_thermal} PARTS dem thermal)
+# Restart across rank counts: stopped every 160 steps along 2 → 4 (2x2x1) → 1 ranks, the
+# quickstart ends as the straight one-rank run within 1e-9 (grains and the thermal lattice's
+# populations), and its 2-rank stage run twice writes bitwise the same checkpoint.
+bridgelb_mpi_restart_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 160
+  STAGES 2 4:2x2x1 1 AGAIN 0 TOLERANCE 1e-9 PARTS dem thermal
+  SETS simulation.end_time=0 output.vtk=false output.particles=false simulation.name=resolved_quickstart_thermal ${pour_thermal})
 
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
 add_test(NAME mpi.unresolved_frames

@@ -8,9 +8,9 @@
 //
 // On MPI ranks the lattice is decomposed (every rank holds every grain, as the loop's DEM is
 // replicated): the forcing and the enclosed momentum work on the rank's block in the global
-// lattice's coordinates, their per-marker and per-grain sums completed over the ranks
-// (ibm::BlockFrame), so every rank gets the same loads; the halo is exchanged once more before
-// the forcing, whose predictor reads the neighbours' populations across the cuts.
+// lattice's coordinates, their per-marker and per-grain sums completed exactly over the ranks
+// (ibm::BlockFrame), so every rank gets one rank's loads bit for bit; the halo is exchanged once
+// more before the forcing, whose predictor reads the neighbours' populations across the cuts.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -253,7 +253,8 @@ class ResolvedCoupler final : public Coupler {
                                                                              *fs_.fluid, true);
         ibm::BlockFrame f;
         f.lo = fs_.block.lo, f.global = d.global(), f.periodic = d.periodic();
-        f.sum = [](std::span<double> v) { parallel::sum_each(v); };
+        for (int k = 0; k < 3; ++k) f.cuts[std::size_t(k)] = d.cuts(k);
+        f.sum = [](std::span<double> v) { parallel::sum_disjoint(v); };
         cp_.set_frame(std::move(f));
     }
 

@@ -23,11 +23,79 @@ struct Place {
     }
     /// The fluid's cell of global coordinate c on axis a (wrapped on a periodic axis); may lie
     /// outside the fluid.
-    int local(int c, int a) const {
-        if (periodic[a]) c = ((c % N[a]) + N[a]) % N[a];
-        return c - off[a];
-    }
+    int local(int c, int a) const { return wrapped(c, a) - off[a]; }
+    int wrapped(int c, int a) const { return periodic[a] ? ((c % N[a]) + N[a]) % N[a] : c; }
 };
+
+// The cells internal_momentum can add for a body (φ > 0, inside the whole lattice), in the
+// order it adds them (z, y, x ascending), in unwrapped global coordinates.
+std::vector<std::array<int, 3>> enclosed_cells(const Body& b, const Place& place) {
+    std::vector<std::array<int, 3>> out;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+        lo[a] = int(std::floor(b.x[a] - b.radius - 1)),
+        hi[a] = int(std::ceil(b.x[a] + b.radius + 1));
+    auto inside = [&](int c, int a) { return place.periodic[a] || (c >= 0 && c < place.N[a]); };
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+            if (!inside(y, 1) || !inside(z, 2)) continue;
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+                if (!inside(x, 0)) continue;
+                const V3 r{x - b.x[0], y - b.x[1], z - b.x[2]};
+                if (cell_solid_fraction(norm(r), b.radius) > 0) out.push_back({x, y, z});
+            }
+        }
+    return out;
+}
+
+// Whether those cells lie on more than one block of the frame.
+bool straddles(const std::vector<std::array<int, 3>>& cells, const Place& place,
+               const BlockFrame& f) {
+    int first[3] = {-1, -1, -1};
+    for (const auto& c : cells)
+        for (int a = 0; a < 3; ++a) {
+            const int s = f.slab(a, place.wrapped(c[std::size_t(a)], a));
+            if (first[a] < 0) first[a] = s;
+            if (s != first[a]) return true;
+        }
+    return false;
+}
+
+// Per cell of enclosed_cells, φ (ρu) of the cell where it is a fluid cell of this fluid, else
+// zero: 3 values a cell, the arithmetic of internal_momentum's.
+template <class Real>
+void enclosed_terms(const lbm::Fluid<Real>& fl, const Body& b, const Place& place,
+                    const std::vector<std::array<int, 3>>& cells, double* out) {
+    using namespace lbm::d3q19;
+    const int n[3] = {fl.nx(), fl.ny(), fl.nz()};
+    const Real* pop = fl.raw_populations().data();
+    const auto body = fl.body_force();
+    const std::span<const double> field = fl.force_field();
+    const bool has_field = !field.empty();
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        int c[3];
+        bool mine = true;
+        for (int a = 0; a < 3; ++a) {
+            c[a] = place.local(cells[k][std::size_t(a)], a);
+            mine = mine && c[a] >= 0 && c[a] < n[a];
+        }
+        for (int a = 0; a < 3; ++a) out[3 * k + std::size_t(a)] = 0;
+        if (!mine || !fl.is_fluid(c[0], c[1], c[2])) continue;
+        const std::int64_t idx = fl.grid().index(c[0], c[1], c[2]);
+        const std::size_t lin = std::size_t(fl.grid().linear(c[0], c[1], c[2]));
+        double j[3] = {0, 0, 0};
+        for (int q = 1; q < Q; ++q) {
+            const double f = lbm::Fluid<Real>::value_of(pop[fl.slot(q, idx)], q);
+            j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+        }
+        const V3 r{cells[k][0] - b.x[0], cells[k][1] - b.x[1], cells[k][2] - b.x[2]};
+        const double phi = cell_solid_fraction(norm(r), b.radius);
+        for (int a = 0; a < 3; ++a)
+            out[3 * k + std::size_t(a)] =
+                phi *
+                (j[a] - 0.5 * (body[a] + (has_field ? field[3 * lin + std::size_t(a)] : 0.0)));
+    }
+}
 }  // namespace
 
 template <class Real>
@@ -166,13 +234,46 @@ void ResolvedCoupling::enclosed(const lbm::Fluid<Real>& fl, std::span<const Body
         internal_momentum(fl, bodies[std::size_t(b)], lin[std::size_t(b)], ang[std::size_t(b)],
                           frame);
     if (!frame.decomposed()) return;
-    // On a block: each block's part of every body, completed over the blocks.
-    std::vector<double> flat(6 * bodies.size());
-    for (std::size_t b = 0; b < bodies.size(); ++b)
-        for (int a = 0; a < 3; ++a) flat[6 * b + a] = lin[b][a], flat[6 * b + 3 + a] = ang[b][a];
+    // On a block: a body whose cells lie in one block has its sums from that block (the others
+    // give zero); a body straddling a cut gets each cell's term from the rank holding it, added
+    // by every rank in internal_momentum's order. One exact sum over the blocks.
+    const Place place(fl, frame);
+    const std::size_t n = bodies.size();
+    std::vector<std::vector<std::array<int, 3>>> cells(n);
+    std::vector<std::size_t> at(n + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) {
+        auto c = enclosed_cells(bodies[b], place);
+        if (straddles(c, place, frame)) cells[b] = std::move(c);
+        at[b + 1] = at[b] + (cells[b].empty() ? 6 : 3 * cells[b].size());
+    }
+    std::vector<double> flat(at[n], 0.0);
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t bi = 0; bi < std::int64_t(n); ++bi) {
+        const std::size_t b = std::size_t(bi);
+        if (!cells[b].empty()) {
+            enclosed_terms(fl, bodies[b], place, cells[b], flat.data() + at[b]);
+            continue;
+        }
+        for (int a = 0; a < 3; ++a)
+            flat[at[b] + std::size_t(a)] = lin[b][a], flat[at[b] + 3 + std::size_t(a)] = ang[b][a];
+    }
     frame.sum(flat);
-    for (std::size_t b = 0; b < bodies.size(); ++b)
-        for (int a = 0; a < 3; ++a) lin[b][a] = flat[6 * b + a], ang[b][a] = flat[6 * b + 3 + a];
+    for (std::size_t b = 0; b < n; ++b) {
+        const double* t = flat.data() + at[b];
+        if (cells[b].empty()) {
+            lin[b] = {t[0], t[1], t[2]}, ang[b] = {t[3], t[4], t[5]};
+            continue;
+        }
+        V3 L{0, 0, 0}, A{0, 0, 0};
+        for (std::size_t k = 0; k < cells[b].size(); ++k) {
+            const V3 pm{t[3 * k], t[3 * k + 1], t[3 * k + 2]};
+            const V3 r{cells[b][k][0] - bodies[b].x[0], cells[b][k][1] - bodies[b].x[1],
+                       cells[b][k][2] - bodies[b].x[2]};
+            L += pm;
+            A += cross(r, pm);
+        }
+        lin[b] = L, ang[b] = A;
+    }
 }
 
 template <class Real>

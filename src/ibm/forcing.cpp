@@ -30,7 +30,7 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
     const std::size_t ne = nm * std::size_t(stride_);
     for (auto* v : {&mx_, &mub_, &mf_, &dfm_}) v->resize(nm);
     mdv_.resize(nm), mrho_.resize(nm);
-    if (frame_.decomposed()) grow(partial_, 3 * nm);
+    if (frame_.decomposed()) straddles_.resize(nm), at_.resize(nm + 1);
     m_lin_.resize(ne), m_w_.resize(ne), m_slot_.resize(ne);
     // Slot buffers: at most one slot per stencil entry, and one more: the dummy slot (ρ = 1,
     // u = 0, weight 0) that dropped entries point at.
@@ -52,7 +52,8 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
 MultiDirectForcing::Gain MultiDirectForcing::gain() const {
     const std::size_t nm = mx_.size(), W3 = std::size_t(stride_);
     // S_c = Σ_m w_mc ΔV_m per stencil slot, then the row sums Σ_c w_mc S_c per marker. On a
-    // block each slot is an own cell, whose S_c is whole; the rows are completed over the blocks.
+    // block each slot is an own cell, whose S_c is whole; the rows are completed over the blocks
+    // (a straddling marker's row has parts on several: a diagnosis, not bitwise one rank's).
     std::vector<double> sc(std::size_t(ns_) + 1, 0.0);
     for (std::size_t m = 0; m < nm; ++m)
         for (std::size_t k = m * W3; k < (m + 1) * W3; ++k) sc[std::size_t(m_slot_[k])] += m_w_[k] * mdv_[m];
@@ -143,11 +144,17 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
     body_force_.resize(bodies.size()), body_torque_.resize(bodies.size());
     clock::time_point t1, t2, t3;
 
+    // Σ w u over a stencil, fused multiply-adds in the stencil's order: written out, so that
+    // a straddling marker completed on a block (from the entries' weights and velocities) gets
+    // the bits one lattice gets, whatever the compiler would contract.
     auto interpolate = [&](std::int64_t m) {
         V3 u{0, 0, 0};
         const std::size_t k0 = std::size_t(m * W3);
-        for (std::size_t k = k0; k < k0 + std::size_t(W3); ++k)
-            u += m_w_[k] * cu_[std::size_t(m_slot_[k])];
+        for (std::size_t k = k0; k < k0 + std::size_t(W3); ++k) {
+            const double w = m_w_[k];
+            const V3& c = cu_[std::size_t(m_slot_[k])];
+            for (int a = 0; a < 3; ++a) u[a] = std::fma(w, c[a], u[a]);
+        }
         return u;
     };
     auto force_marker = [&](std::int64_t m, const V3& u) {  // one sweep's marker force
@@ -156,7 +163,6 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         dfm_[std::size_t(m)] = mdv_[std::size_t(m)] * df;
     };
     auto update_marker = [&](std::int64_t m) { force_marker(m, interpolate(m)); };
-    double* part = dec ? partial_.data() : nullptr;  // on a block: the sums to complete
     // Slip after `at` sweeps; called by every thread of the team after a barrier. Per-thread
     // partial sums, combined in thread order.
     auto measure = [&](int at, int T, int t) {
@@ -210,15 +216,23 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                 int c0[3][4];
                 double phi[3][4];
                 bool ok[3][4];
+                bool straddles = false;  // on a block: the stencil's cells lie on several blocks
                 for (int a = 0; a < 3; ++a) {
                     const int s0 = stencil_start(p_.kernel, X[a]);
                     if (a == 2) zlo = std::min(zlo, s0), zhi = std::max(zhi, s0 + W - 1);
+                    int slab0 = -1;
                     for (int k = 0; k < W; ++k) {
                         int c = s0 + k;
                         phi[a][k] = delta1d(p_.kernel, X[a] - c);
                         if (gper[a]) c = ((c % N[a]) + N[a]) % N[a];
+                        const bool used = c >= 0 && c < N[a] && phi[a][k] > 0;
+                        if (dec && used) {
+                            const int sl = frame_.slab(a, c);
+                            straddles = straddles || (slab0 >= 0 && sl != slab0);
+                            slab0 = sl;
+                        }
                         c -= blo[a];  // on this block's cells (a block: others are elsewhere)
-                        ok[a][k] = c >= 0 && c < n[a] && phi[a][k] > 0;
+                        ok[a][k] = used && c >= 0 && c < n[a];
                         c0[a][k] = c;
                     }
                 }
@@ -252,9 +266,9 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                             wsum += w;
                         }
                     }
-                if (dec)  // this block's part of the total: normalised once completed (phase 4)
-                    part[2 * m] = wsum;
-                else if (wsum > 0)
+                if (dec) straddles_[m] = straddles;
+                // A straddling marker's weights: normalised once their total is complete.
+                if (wsum > 0 && !straddles)
                     for (int k = 0; k < W3; ++k) m_w_[first + std::size_t(k)] /= wsum;
                 ++m;
             }
@@ -470,37 +484,87 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
 #pragma omp master
         t2 = clock::now();
 
+        // On a block: where each marker's terms go, then the straddling markers' raw weights
+        //    completed over the blocks (each entry from the rank holding its cell) and
+        //    normalised by their total, added in the stencil's order as one lattice adds it.
+        if (dec) {
+#pragma omp master
+            {
+                at_[0] = 0;
+                for (std::int64_t m = 0; m < nm; ++m)
+                    at_[std::size_t(m) + 1] =
+                        at_[std::size_t(m)] + (straddles_[std::size_t(m)] ? W3 : 1);
+                grow(exact_, 3 * std::size_t(at_[std::size_t(nm)]));
+                grow(whole_w_, std::size_t(at_[std::size_t(nm)]));
+            }
+#pragma omp barrier
+            double* ex = exact_.data();
+#pragma omp for schedule(static)
+            for (std::int64_t m = 0; m < nm; ++m) {
+                const std::int64_t a = at_[std::size_t(m)];
+                if (!straddles_[std::size_t(m)]) {
+                    ex[a] = 0;
+                    continue;
+                }
+                for (int k = 0; k < W3; ++k) ex[a + k] = m_w_[std::size_t(m * W3 + k)];
+            }
+#pragma omp master
+            frame_.sum(std::span<double>(ex, std::size_t(at_[std::size_t(nm)])));
+#pragma omp barrier
+            // every entry's normalised weight kept (whole_w_: the completions below need them
+            // all), this block's entries normalised in place
+#pragma omp for schedule(static)
+            for (std::int64_t m = 0; m < nm; ++m) {
+                if (!straddles_[std::size_t(m)]) continue;
+                const std::int64_t a = at_[std::size_t(m)];
+                double wsum = 0;
+                for (int k = 0; k < W3; ++k) wsum += ex[a + k];
+                for (int k = 0; k < W3; ++k) {
+                    double& w = m_w_[std::size_t(m * W3 + k)];
+                    if (wsum > 0) w /= wsum;
+                    whole_w_[std::size_t(a + k)] = wsum > 0 ? ex[a + k] / wsum : ex[a + k];
+                }
+            }
+        }
+
         // 4. Per marker (static blocks): slot of each stencil entry (dropped: the dummy slot),
         //    ρ at the marker and, when the slip is not measured, the first sweep's marker force.
+        //    On a block: this block's terms of ρ (a straddling marker's per entry), completed
+        //    below.
 #pragma omp for schedule(static)
         for (std::int64_t m = 0; m < nm; ++m) {
             const std::size_t k0 = std::size_t(m * W3);
+            const bool per_entry = dec && straddles_[std::size_t(m)];
+            double* term = dec ? exact_.data() + at_[std::size_t(m)] : nullptr;
             double r = 0;
             for (std::size_t k = k0; k < k0 + std::size_t(W3); ++k) {
                 const std::int64_t lin = m_lin_[k];
                 const int sl = lin >= 0 ? slot_of_[std::size_t(lin)] : int(total);
                 m_slot_[k] = sl;
-                r += m_w_[k] * crho_[std::size_t(sl)];
+                r = std::fma(m_w_[k], crho_[std::size_t(sl)], r);  // as interpolate()
+                if (per_entry) term[k - k0] = lin >= 0 ? crho_[std::size_t(sl)] : 0.0;
             }
             if (dec) {
-                part[2 * m + 1] = r;  // Σ w ρ with this block's raw weights
+                if (!per_entry) term[0] = r;
                 continue;
             }
             mrho_[std::size_t(m)] = r > 0 ? r : 1.0;
             if (!slip) update_marker(m);
         }
-        // On a block: the weights' totals and Σ w ρ completed over the blocks (the implicit
-        // barrier above: every marker's part is in), then the weights normalised.
         if (dec) {
 #pragma omp master
-            frame_.sum(std::span<double>(part, std::size_t(2 * nm)));
+            frame_.sum(std::span<double>(exact_.data(), std::size_t(at_[std::size_t(nm)])));
 #pragma omp barrier
 #pragma omp for schedule(static)
             for (std::int64_t m = 0; m < nm; ++m) {
-                const double wsum = part[2 * m], r = wsum > 0 ? part[2 * m + 1] / wsum : 0.0;
-                if (wsum > 0)
-                    for (std::size_t k = std::size_t(m * W3); k < std::size_t((m + 1) * W3); ++k)
-                        m_w_[k] /= wsum;
+                const std::int64_t a = at_[std::size_t(m)];
+                const double* term = exact_.data() + a;
+                double r = term[0];
+                if (straddles_[std::size_t(m)]) {  // each entry's ρ from its rank (0: dropped)
+                    r = 0;
+                    for (int k = 0; k < W3; ++k)
+                        r = std::fma(whole_w_[std::size_t(a + k)], term[k], r);
+                }
                 mrho_[std::size_t(m)] = r > 0 ? r : 1.0;
             }
         }
@@ -549,18 +613,40 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         //    then the spread.
         for (int sweep = 0; sweep < sweeps; ++sweep) {
             if (slip) measure(sweep, T, t);
-            if (dec) {  // the interpolated velocities completed over the blocks
+            if (dec) {  // the interpolated velocities completed over the blocks, as ρ above
+                double* ex = exact_.data();
 #pragma omp for schedule(static)
                 for (std::int64_t m = 0; m < nm; ++m) {
-                    const V3 u = interpolate(m);
-                    for (int a = 0; a < 3; ++a) part[3 * m + a] = u[a];
+                    double* term = ex + 3 * at_[std::size_t(m)];
+                    if (!straddles_[std::size_t(m)]) {
+                        const V3 u = interpolate(m);
+                        for (int a = 0; a < 3; ++a) term[a] = u[a];
+                        continue;
+                    }
+                    const std::size_t k0 = std::size_t(m * W3);
+                    for (int k = 0; k < W3; ++k) {  // this block's entries' velocities
+                        const bool mine = m_lin_[k0 + std::size_t(k)] >= 0;
+                        const V3& c = cu_[std::size_t(m_slot_[k0 + std::size_t(k)])];
+                        for (int a = 0; a < 3; ++a) term[3 * k + a] = mine ? c[a] : 0.0;
+                    }
                 }
 #pragma omp master
-                frame_.sum(std::span<double>(part, std::size_t(3 * nm)));
+                frame_.sum(std::span<double>(ex, 3 * std::size_t(at_[std::size_t(nm)])));
 #pragma omp barrier
 #pragma omp for schedule(static)
-                for (std::int64_t m = 0; m < nm; ++m)
-                    force_marker(m, V3{part[3 * m], part[3 * m + 1], part[3 * m + 2]});
+                for (std::int64_t m = 0; m < nm; ++m) {
+                    const std::int64_t at = at_[std::size_t(m)];
+                    const double* term = ex + 3 * at;
+                    V3 u{term[0], term[1], term[2]};
+                    if (straddles_[std::size_t(m)]) {  // as interpolate(), over every entry
+                        u = V3{0, 0, 0};
+                        for (int k = 0; k < W3; ++k) {
+                            const double w = whole_w_[std::size_t(at + k)];
+                            for (int a = 0; a < 3; ++a) u[a] = std::fma(w, term[3 * k + a], u[a]);
+                        }
+                    }
+                    force_marker(m, u);
+                }
             } else if (sweep > 0 || slip) {
 #pragma omp for schedule(static)
                 for (std::int64_t m = 0; m < nm; ++m) update_marker(m);

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string_view>
 #include <type_traits>
 
@@ -471,6 +472,47 @@ bool same_bits(const h5::Location& a, const h5::Location& b, const std::string& 
     return true;
 }
 
+// Two JSON values alike but for their numbers, each within tol of the larger magnitude of the
+// pair; `worst` gets the largest relative difference.
+bool close_json(const nlohmann::json& x, const nlohmann::json& y, double rel, double& worst) {
+    if (x.is_number() && y.is_number()) {
+        const double u = x.get<double>(), v = y.get<double>();
+        const double scale = std::max(std::abs(u), std::abs(v)), d = std::abs(u - v);
+        if (scale > 0) worst = std::max(worst, d / scale);
+        return d <= rel * scale;
+    }
+    if (x.type() != y.type()) return false;
+    if (x.is_object()) {
+        if (x.size() != y.size()) return false;
+        for (auto it = x.begin(); it != x.end(); ++it)
+            if (!y.contains(it.key()) || !close_json(it.value(), y.at(it.key()), rel, worst))
+                return false;
+        return true;
+    }
+    if (x.is_array()) {
+        if (x.size() != y.size()) return false;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            if (!close_json(x[i], y[i], rel, worst)) return false;
+        return true;
+    }
+    return x == y;
+}
+
+// A text dataset that holds JSON in both files: compared as JSON (returns false, leaving the
+// bitwise comparison to the caller, when either is not JSON).
+bool same_json(const h5::Location& a, const h5::Location& b, const std::string& name,
+               std::string& detail, Tolerance& tol, const std::string& full, bool& same) {
+    const auto x = nlohmann::json::parse(a.read_text(name), nullptr, false);
+    const auto y = nlohmann::json::parse(b.read_text(name), nullptr, false);
+    if (x.is_discarded() || y.is_discarded()) return false;
+    double worst = 0;
+    same = close_json(x, y, tol.rel, worst);
+    if (worst > tol.worst) tol.worst = worst, tol.worst_at = full;
+    if (!same)
+        detail = fmt::format("JSON that differs beyond {:g} (keys, strings, or a number)", tol.rel);
+    return true;
+}
+
 void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<std::string>& out,
                     Tolerance& tol) {
     static const std::vector<std::string> skip = {"/driver/case_text", "/driver/case_file",
@@ -507,6 +549,8 @@ void compare_groups(const h5::Location& a, const h5::Location& b, std::vector<st
             same = same_bits<float>(a, b, n, detail, tol, full);
         else if (ta == "int64")
             same = same_bits<std::int64_t>(a, b, n, detail, tol, full);
+        else if (ta == "uint8" && tol.rel > 0 && same_json(a, b, n, detail, tol, full, same))
+            ;  // JSON text (the loop's monitors): its numbers within the tolerance
         else if (ta == "uint8")
             same = same_bits<std::uint8_t>(a, b, n, detail, tol, full);
         else

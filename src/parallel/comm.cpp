@@ -308,23 +308,6 @@ void sum_disjoint(std::span<double> values) {
 #endif
 }
 
-void sum_each(std::span<double> values) {
-#if BRIDGELB_HAVE_MPI
-    if (g_mpi && size() > 1 && !values.empty()) {
-        if (values.size() > std::size_t(std::numeric_limits<int>::max()))
-            throw RunError("sum_each: the list exceeds MPI's int count");
-        const int n = int(values.size());
-        if (rank() == 0)
-            MPI_Reduce(MPI_IN_PLACE, values.data(), n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
-        else
-            MPI_Reduce(values.data(), nullptr, n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
-        MPI_Bcast(values.data(), n, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    }
-#else
-    (void)values;
-#endif
-}
-
 double min(double v) {
     double m = v;
     for (double x : all_gather(v)) m = std::min(m, x);

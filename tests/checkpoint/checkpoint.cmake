@@ -57,6 +57,12 @@ bridgelb_restart_bitwise_test(unresolved unresolved_box.toml unresolved_box simu
                               0000000010 0000000020 unresolved_box_loss.csv)
 
 # SIGKILL mid-run, then resume; SIGTERM writes a checkpoint and exits 143.
+# Comparing checkpoints within a tolerance (bridgelb checkpoint compare --tolerance/--part).
+add_test(NAME checkpoint.compare_tolerance
+         COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DCASE=${CKPT_DIR}/coupled_settling.toml
+                 -DWORKDIR=${CKPT_WORK}/compare_tolerance -P ${CKPT_DIR}/compare_tolerance.cmake)
+set_tests_properties(checkpoint.compare_tolerance PROPERTIES LABELS checkpoint TIMEOUT 120)
+
 add_test(NAME checkpoint.kill_resume
          COMMAND bash ${CKPT_DIR}/kill_resume.sh $<TARGET_FILE:bridgelb> ${CKPT_DIR}/powerlaw_slot.toml ${CKPT_WORK}/kill)
 set_tests_properties(checkpoint.kill_resume PROPERTIES LABELS checkpoint TIMEOUT 300)

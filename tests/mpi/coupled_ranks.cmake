@@ -1,4 +1,4 @@
-# Runs an unresolved coupled case on one rank (the plain program) and under mpirun with each of
+# Runs a coupled case (unresolved or resolved) on one rank (the plain program) and under mpirun with each of
 # CONFIGS ("NP" automatic grid, "NP:AxBxC" a given one), and requires the run of every config to
 # be the one-rank run bit for bit: the summaries' grains_digest (x, v, ω of every grain) and
 # populations_digest (every cell's populations) equal, the same grains injected and present (with

@@ -68,10 +68,9 @@ bridgelb_mpi_test(thermal_wellbore ${CMAKE_SOURCE_DIR}/cases/fluid/slot_flow.tom
 # Options: STAGES (default 1;2;4;1; "NP:AxBxC" a rank grid), RUN_NAME (simulation.name, default
 # the test's name), AGAIN (a stage run twice, its checkpoints compared), LENGTH_KEY and
 # LENGTH_SUFFIX (the dry DEM's run length is a time), DIGEST (summary digests, default
-# populations_digest), SUMMARY_KEYS (summary entries that must agree too), TOLERANCE and PARTS
-# (compare the last checkpoint with the straight run's within a tolerance instead), SETS.
+# populations_digest), SUMMARY_KEYS (summary entries that must agree too), SETS.
 function(bridgelb_mpi_restart_test name case every)
-  cmake_parse_arguments(M "" "RUN_NAME;AGAIN;LENGTH_KEY;LENGTH_SUFFIX;TOLERANCE" "SETS;STAGES;DIGEST;SUMMARY_KEYS;PARTS" ${ARGN})
+  cmake_parse_arguments(M "" "RUN_NAME;AGAIN;LENGTH_KEY;LENGTH_SUFFIX" "SETS;STAGES;DIGEST;SUMMARY_KEYS" ${ARGN})
   if(NOT M_STAGES)
     set(M_STAGES 1 2 4 1)
   endif()
@@ -79,12 +78,12 @@ function(bridgelb_mpi_restart_test name case every)
     set(M_RUN_NAME ${name})
   endif()
   set(opt)
-  foreach(o AGAIN LENGTH_KEY LENGTH_SUFFIX TOLERANCE)
+  foreach(o AGAIN LENGTH_KEY LENGTH_SUFFIX)
     if(DEFINED M_${o})
       list(APPEND opt -D${o}=${M_${o}})
     endif()
   endforeach()
-  foreach(o SETS STAGES DIGEST SUMMARY_KEYS PARTS)
+  foreach(o SETS STAGES DIGEST SUMMARY_KEYS)
     string(REPLACE ";" "\;" v "${M_${o}}")
     list(APPEND opt "-D${o}=${v}")
   endforeach()
@@ -234,39 +233,29 @@ bridgelb_mpi_restart_test(unresolved_settling ${MPI_DIR}/unresolved_settling.tom
   SETS simulation.end_time=0)
 
 # The resolved coupled mode on several ranks (docs/validation.md, "MPI: the resolved mode"):
-# the fluid cut into blocks, every rank holding every grain, the immersed boundary's per-marker
-# and per-grain sums completed over the ranks in another order than one rank adds them, so a
-# run is the one-rank run to round-off (tests/mpi/resolved_ranks.cmake: the grains of the
-# checkpoint at step EVERY within TOLERANCE of each dataset's largest value). The quickstart to
-# 20 ms (480 steps: the pill and 4 grains injected, Bouzidi walls, pressure faces, power-law
-# mud, lubrication; grains across the cuts) on 2 (1x1x2) and 2x2x1 ranks; measured 1.6e-12.
-function(bridgelb_mpi_resolved_test name case configs every tolerance)
-  cmake_parse_arguments(M "" "" "SETS;PARTS" ${ARGN})
-  string(REPLACE ";" "," sets "${M_SETS};simulation.name=${name}")
-  if(NOT M_PARTS)
-    set(M_PARTS dem)
-  endif()
-  string(REPLACE ";" "," parts "${M_PARTS}")
-  add_test(NAME mpi.${name}
-           COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                   -DCASE=${case} -DNAME=${name} -DCONFIGS=${configs} -DEVERY=${every}
-                   -DTOLERANCE=${tolerance} -DSETS=${sets} -DPARTS=${parts}
-                   -DWORKDIR=${MPI_WORK}/${name} -P ${MPI_DIR}/resolved_ranks.cmake)
-  set_tests_properties(mpi.${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
-endfunction()
-bridgelb_mpi_resolved_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 480 1e-9
-                           SETS simulation.end_time=0.02 output.particles=false)
+# the fluid cut into blocks, every rank holding every grain; a marker or grain whose stencil or
+# cells lie in one block is summed there, one that straddles a cut gets each cell's values from
+# the rank holding it and every rank sums them with one lattice's arithmetic, so a run is the
+# one-rank run bit for bit (tests/mpi/coupled_ranks.cmake: both digests, the counts, the loss
+# series and grains CSV byte for byte). The quickstart to 20 ms (480 steps: the pill and 4 grains
+# injected, Bouzidi walls, two pressure faces, power-law mud, lubrication; grains across the
+# cuts) on 2 (1x1x2), 2x2x1 and 4 (1x2x2) ranks.
+bridgelb_mpi_coupled_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1,4
+                          resolved_quickstart_loss.csv,resolved_quickstart_grains.csv
+                          SETS simulation.end_time=0.02 output.vtk=false output.particles=false
+                               simulation.name=resolved_quickstart)
 # With the mud's temperature (hot fracture faces; the advective form's ∇·U across the cuts,
-# the grains heated from six samples outside each): the grains and the D3Q7 populations
-# (measured 5.8e-13 and 4.8e-16 on 2 ranks).
-bridgelb_mpi_resolved_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:1x2x2 240 1e-9
-                           SETS simulation.end_time=0.01 output.particles=false ${pour_thermal} PARTS dem thermal)
+# the grains heated from six samples outside each): the thermal digest and the hottest grain too.
+bridgelb_mpi_coupled_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:1x2x2
+                          resolved_quickstart_thermal_loss.csv
+                          SETS simulation.end_time=0.01 output.vtk=false output.particles=false
+                               simulation.name=resolved_quickstart_thermal ${pour_thermal})
 # Restart across rank counts: stopped every 160 steps along 2 → 4 (2x2x1) → 1 ranks, the
-# quickstart ends as the straight one-rank run within 1e-9 (grains and the thermal lattice's
-# populations), and its 2-rank stage run twice writes bitwise the same checkpoint.
+# quickstart with the mud's temperature ends bit for bit as the straight one-rank run (both
+# digests, the thermal digest, the summary's grains entry); the 2-rank stage run twice writes
+# bitwise the same checkpoint.
 bridgelb_mpi_restart_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 160
-  STAGES 2 4:2x2x1 1 AGAIN 0 TOLERANCE 1e-9 PARTS dem thermal
+  STAGES 2 4:2x2x1 1 AGAIN 0 DIGEST populations_digest grains_digest SUMMARY_KEYS grains
   SETS simulation.end_time=0 output.vtk=false output.particles=false simulation.name=resolved_quickstart_thermal ${pour_thermal})
 
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.

@@ -11,10 +11,6 @@
 # stage "NP:AxBxC" runs on the rank grid AxBxC (--ranks-grid). DIGEST may name several of the
 # summary's digests ("populations_digest;grains_digest": a coupled run), and
 # -DSUMMARY_KEYS="study;grains" adds those summary entries (as JSON text) to what must agree.
-# -DTOLERANCE=1e-9 -DPARTS="dem;thermal" (the resolved mode, whose sums over the ranks are
-# added in another order than one rank adds them): instead of the digests, the last stage's
-# checkpoint must be the straight run's within that tolerance in those parts (bridgelb
-# checkpoint compare --tolerance --part).
 if(NOT LENGTH_KEY)
   set(LENGTH_KEY simulation.steps)
 endif()
@@ -97,22 +93,6 @@ foreach(stage ${STAGES})
   set(restart --restart ${ck})
   math(EXPR k "${k} + 1")
 endforeach()
-if(TOLERANCE)
-  file(GLOB ref_ck ${WORKDIR}/straight/checkpoints/${NAME}_step*.h5)
-  list(FILTER ref_ck INCLUDE REGEX "_step0*${total}\\.h5$")
-  set(part_args)
-  foreach(p ${PARTS})
-    list(APPEND part_args --part ${p})
-  endforeach()
-  execute_process(COMMAND ${BRIDGELB} checkpoint compare ${ref_ck} ${ck} --tolerance ${TOLERANCE} ${part_args}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(STRIP "${out}" out)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${NAME}: the chain ${STAGES} ends beyond ${TOLERANCE} of the straight run:\n${out}${err}")
-  endif()
-  message(STATUS "${NAME}: chain ${STAGES} ends as the straight run within ${TOLERANCE} (${PARTS}): ${out}")
-  return()
-endif()
 if(NOT digest STREQUAL ref)
   message(FATAL_ERROR "${NAME}: the chain ${STAGES} ends with digest ${digest}, the straight run with ${ref}")
 endif()

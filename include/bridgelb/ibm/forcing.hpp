@@ -36,12 +36,17 @@
 // apply() owns the cells it touches: it zeroes the field where it wrote last time, then adds.
 //
 // On a block of a decomposed lattice (BlockFrame, MPI ranks): every rank holds every body and
-// evaluates every marker's stencil in the global lattice's coordinates, keeping the entries on
-// its own cells. A marker's stencil sums (its weights' total, ρ and each sweep's interpolated
-// velocity) are then partial, and one element-wise sum over the ranks per phase completes them
-// (1 + N_s per call), so each rank holds every marker's force and the per-body sums of one
-// rank; each rank spreads onto its own cells. The predictor reads the cells across a cut from
-// the ghost slots the halo exchange fills (the caller exchanges before apply()).
+// evaluates every marker's stencil in the global lattice's coordinates (the same weights, bit
+// for bit), keeping the entries on its own cells. A marker whose stencil lies in one block is
+// summed there, as one lattice sums it; a marker whose stencil straddles a cut (known to every
+// rank from the cuts) gets each entry's raw weight, ρ and velocity from the rank holding that
+// cell, and every rank evaluates the stencil's sums from them with one lattice's arithmetic
+// (fused multiply-adds in the stencil's order). One exact element-wise sum over the ranks per phase
+// (x + 0 = x: each element is one rank's) completes them — the straddling markers' raw weights,
+// then ρ, then each sweep's velocity (2 + N_s per call) — so every rank holds every marker's
+// force and the per-body sums exactly as one lattice computes them, and spreads onto its own
+// cells: a run is bitwise the one-rank run. The predictor reads the cells across a cut from the
+// ghost slots the halo exchange fills (the caller exchanges before apply()).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -70,10 +75,19 @@ struct BlockFrame {
     std::array<int, 3> lo{0, 0, 0};
     std::array<int, 3> global{0, 0, 0};                 ///< global cells per axis; 0: the fluid's
     std::array<bool, 3> periodic{false, false, false};  ///< the global lattice's periodic axes
-    /// Element-wise sum over the blocks, in place, the same bits on every block (collective,
-    /// parallel::sum_each); empty on one block.
+    /// The blocks' slab boundaries per axis (0 … global, parallel::Decomposition::cuts).
+    std::array<std::vector<int>, 3> cuts;
+    /// Element-wise sum over the blocks, in place, of arrays each element of which is nonzero on
+    /// one block at most (collective, parallel::sum_disjoint: exact); empty on one block.
     std::function<void(std::span<double>)> sum;
     bool decomposed() const { return bool(sum); }
+    /// The slab of global cell c on axis a (c in [0, global[a])).
+    int slab(int a, int c) const {
+        const auto& k = cuts[std::size_t(a)];
+        int s = 0;
+        while (s + 2 < int(k.size()) && c >= k[std::size_t(s) + 1]) ++s;
+        return s;
+    }
 };
 
 struct ForcingParams {
@@ -146,7 +160,12 @@ private:
 
     ForcingParams p_;
     BlockFrame frame_;
-    std::vector<double> partial_;       // on a block: per marker, the stencil sums to complete
+    // On a block: per marker, whether its stencil straddles a cut, and where its terms go in
+    // the arrays completed over the blocks (straddling: one per stencil entry, else one).
+    std::vector<std::uint8_t> straddles_;
+    std::vector<std::int64_t> at_;
+    std::vector<double> exact_;
+    std::vector<double> whole_w_;       // a straddling marker's normalised weights, every entry's
     std::vector<MarkerShell> shells_;   // one per body (rebuilt when the radius changes)
     // markers
     std::vector<V3> mx_, mub_, mf_;      // position, rigid-body velocity, accumulated force

@@ -49,11 +49,6 @@ void or_each(std::span<std::uint8_t> bits);
 /// bit for bit, whatever order MPI adds in (a −0 comes back +0). The unresolved coupling's
 /// samples of the fields at the kernel cells, each cell held by one rank.
 void sum_disjoint(std::span<double> values);
-/// Element-wise sum over the ranks, in place, for partial sums several ranks contribute to:
-/// reduced on rank 0 and broadcast, so every rank holds the same bits (a replicated DEM
-/// stepped on them stays one DEM). The order MPI adds in is fixed for a given rank count, not
-/// across counts: the result agrees with a one-rank sum to round-off.
-void sum_each(std::span<double> values);
 /// Σ modulo 2⁶⁴ (exact, order-free).
 std::uint64_t sum_wrapping(std::uint64_t v);
 /// Every rank's bytes gathered on rank 0, by rank (MPI_Gatherv); the other ranks get an empty

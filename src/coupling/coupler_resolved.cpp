@@ -159,18 +159,11 @@ class ResolvedCoupler final : public Coupler {
     // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
     std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
         const auto& fl = *fs_.fluid;
-        std::vector<double> u(3 * x.size(), 0.0);
-        for (std::size_t k = 0; k < x.size(); ++k) {
-            const auto c = fluid_cell_at(fs_, s_.origin, conv_.dx(), x[k]);
-            if (!c) continue;
-            const auto v = fl.velocity((*c)[0], (*c)[1], (*c)[2]);
-            for (int a = 0; a < 3; ++a) u[3 * k + std::size_t(a)] = conv_.to_si_velocity(v[a]);
-        }
-        if (decomposed()) parallel::sum_disjoint(u);
-        std::vector<Vec3> out(x.size());
-        for (std::size_t k = 0; k < x.size(); ++k)
-            out[k] = Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]);
-        return out;
+        return velocities_at(fs_, s_.origin, conv_.dx(), x, [&](const std::array<int, 3>& c) {
+            const auto v = fl.velocity(c[0], c[1], c[2]);
+            return Vec3(conv_.to_si_velocity(v[0]), conv_.to_si_velocity(v[1]),
+                        conv_.to_si_velocity(v[2]));
+        });
     }
 
     Vec3 fluid_momentum() const override {

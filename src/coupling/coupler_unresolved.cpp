@@ -120,21 +120,13 @@ class UnresolvedCoupler final : public Coupler {
 
     std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
         const auto& fl = *fs_.fluid;
-        std::vector<double> u(3 * x.size(), 0.0);
-        for (std::size_t k = 0; k < x.size(); ++k) {
-            const auto c = fluid_cell_at(fs_, origin_, conv_.dx(), x[k]);
-            if (!c) continue;
-            const auto l = fl.grid().linear((*c)[0], (*c)[1], (*c)[2]);
+        return velocities_at(fs_, origin_, conv_.dx(), x, [&](const std::array<int, 3>& c) {
+            const auto l = fl.grid().linear(c[0], c[1], c[2]);
             const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
             const auto U = fl.porous_velocity();
-            for (int a = 0; a < 3; ++a)
-                u[3 * k + std::size_t(a)] = conv_.to_si_velocity(U[3 * l + a] / e);
-        }
-        if (decomposed()) parallel::sum_disjoint(u);
-        std::vector<Vec3> out(x.size());
-        for (std::size_t k = 0; k < x.size(); ++k)
-            out[k] = Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]);
-        return out;
+            return Vec3(conv_.to_si_velocity(U[3 * l] / e), conv_.to_si_velocity(U[3 * l + 1] / e),
+                        conv_.to_si_velocity(U[3 * l + 2] / e));
+        });
     }
 
     Vec3 fluid_momentum() const override {

@@ -6,8 +6,10 @@
 // each is the lattice's own answer. The collective ones say so.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "bridgelb/core/vec3.hpp"
@@ -39,6 +41,12 @@ void pressure_of_all(const FluidSetup& fs, const units::Converter& conv,
 /// when the point lies on another block, outside the box or in a solid cell.
 std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3& origin, double dx,
                                                 const Vec3& x);
+
+/// The fluid's velocity (m/s) at each point: velocity_of(cell) on the block holding it, zero
+/// outside the fluid; on ranks the holder's value for every rank (an exact sum). Collective.
+std::vector<Vec3> velocities_at(const FluidSetup& fs, const Vec3& origin, double dx,
+                                std::span<const Vec3> points,
+                                const std::function<Vec3(const std::array<int, 3>&)>& velocity_of);
 
 /// The summary's populations digest (equal across rank counts when the populations are, bit
 /// for bit) and, on ranks, the rank grid and the halo's bytes and seconds per step (the halo

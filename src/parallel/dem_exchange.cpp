@@ -8,11 +8,13 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/decomposition.hpp"
 
 namespace bridgelb::parallel {
 namespace {
@@ -118,28 +120,56 @@ DemBlocks DemBlocks::split(const Vec3& lo, const Vec3& hi, int ranks, std::array
                 grid[0], grid[1], grid[2], 1e3 * size[k], axis[k], grid[k], 1e3 * size[k] / grid[k],
                 1e3 * range, std::max(1, int(size[k] / range)), axis[k]));
     DemBlocks d;
-    d.lo_ = lo, d.grid_ = grid;
-    for (int k = 0; k < 3; ++k) d.width_[k] = size[k] / grid[k];
+    d.grid_ = grid;
+    for (int k = 0; k < 3; ++k) {
+        const double width = size[k] / grid[k];
+        auto& b = d.bounds_[std::size_t(k)];
+        b.resize(std::size_t(grid[k]) + 1);
+        for (int c = 0; c < grid[k]; ++c) b[std::size_t(c)] = lo[k] + c * width;
+        b.back() = hi[k];
+    }
     return d;
+}
+
+DemBlocks DemBlocks::lattice(const Decomposition& dec, const Vec3& origin, double dx) {
+    if (!(dx > 0))
+        throw InputError(fmt::format("DEM blocks of a lattice: dx = {:g} must be > 0", dx));
+    DemBlocks d;
+    d.grid_ = dec.grid();
+    for (int k = 0; k < 3; ++k) {
+        auto& b = d.bounds_[std::size_t(k)];
+        b.clear();
+        for (int c : dec.cuts(k)) b.push_back(origin[k] + c * dx);
+    }
+    return d;
+}
+
+std::array<int, 3> DemBlocks::coords(int rank) const {
+    return {rank % grid_[0], (rank / grid_[0]) % grid_[1], rank / (grid_[0] * grid_[1])};
+}
+
+std::pair<double, double> DemBlocks::extent(int rank, int k) const {
+    const int c = coords(rank)[std::size_t(k)];
+    const auto& b = bounds_[std::size_t(k)];
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    return {c == 0 ? -inf : b[std::size_t(c)], c == grid_[k] - 1 ? inf : b[std::size_t(c) + 1]};
 }
 
 int DemBlocks::owner(const Vec3& x) const {
     std::array<int, 3> c{};
-    for (int k = 0; k < 3; ++k)
-        c[k] = std::clamp(int(std::floor((x[k] - lo_[k]) / width_[k])), 0, grid_[k] - 1);
+    for (int k = 0; k < 3; ++k) {
+        // The inner boundaries at or below x: the slab index (outside the box the outer slab).
+        const auto& b = bounds_[std::size_t(k)];
+        c[std::size_t(k)] =
+            int(std::upper_bound(b.begin() + 1, b.end() - 1, x[k]) - (b.begin() + 1));
+    }
     return c[0] + grid_[0] * (c[1] + grid_[1] * c[2]);
 }
 
 double DemBlocks::distance(int rank, const Vec3& x) const {
-    const std::array<int, 3> c{rank % grid_[0], (rank / grid_[0]) % grid_[1],
-                               rank / (grid_[0] * grid_[1])};
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
-        // The outer faces of the box extend to infinity: a grain beyond the box is in its block.
-        const double b0 =
-            c[k] == 0 ? -std::numeric_limits<double>::infinity() : lo_[k] + c[k] * width_[k];
-        const double b1 = c[k] == grid_[k] - 1 ? std::numeric_limits<double>::infinity()
-                                               : lo_[k] + (c[k] + 1) * width_[k];
+        const auto [b0, b1] = extent(rank, k);
         const double o = x[k] < b0 ? b0 - x[k] : (x[k] > b1 ? x[k] - b1 : 0.0);
         d2 += o * o;
     }
@@ -147,14 +177,6 @@ double DemBlocks::distance(int rank, const Vec3& x) const {
 }
 
 std::vector<int> DemBlocks::neighbours(int rank, double range) const {
-    // A block's extent along each axis, its outer faces at infinity as in distance().
-    auto extent = [&](int r, int k) {
-        const std::array<int, 3> c{r % grid_[0], (r / grid_[0]) % grid_[1],
-                                   r / (grid_[0] * grid_[1])};
-        constexpr double inf = std::numeric_limits<double>::infinity();
-        return std::pair{c[k] == 0 ? -inf : lo_[k] + c[k] * width_[k],
-                         c[k] == grid_[k] - 1 ? inf : lo_[k] + (c[k] + 1) * width_[k]};
-    };
     std::vector<int> out;
     for (int r = 0; r < ranks(); ++r) {
         if (r == rank) continue;
@@ -171,13 +193,33 @@ std::vector<int> DemBlocks::neighbours(int rank, double range) const {
 }
 
 std::string DemBlocks::describe() const {
-    return fmt::format("{}×{}×{}, blocks {:.4g} × {:.4g} × {:.4g} mm", grid_[0], grid_[1], grid_[2],
-                       1e3 * width_.x(), 1e3 * width_.y(), 1e3 * width_.z());
+    // Equal blocks by their widths; otherwise each cut axis's boundaries.
+    std::string widths, cuts;
+    bool equal = true;
+    for (int k = 0; k < 3; ++k) {
+        const auto& b = bounds_[std::size_t(k)];
+        const double w = (b.back() - b.front()) / grid_[k];
+        for (std::size_t c = 0; c + 1 < b.size(); ++c)
+            equal = equal && std::abs(b[c + 1] - b[c] - w) <= 1e-9 * std::abs(w);
+        widths += fmt::format("{}{:.4g}", k ? " × " : "", 1e3 * w);
+        if (grid_[k] > 1) {
+            cuts += fmt::format("{}{} ", cuts.empty() ? "" : ", ", "xyz"[k]);
+            for (std::size_t c = 0; c < b.size(); ++c)
+                cuts += fmt::format("{}{:.4g}", c ? "|" : "", 1e3 * b[c]);
+        }
+    }
+    return fmt::format(
+        "{}×{}×{}, {}", grid_[0], grid_[1], grid_[2],
+        equal ? fmt::format("blocks {} mm", widths) : fmt::format("cut at {} mm", cuts));
 }
 
 // ---- exchange ----------------------------------------------------------------------------
 
-DemExchange::DemExchange(DemBlocks blocks) : blocks_(blocks), rank_(rank()) {
+DemExchange::DemExchange(DemBlocks blocks, double reach)
+    : blocks_(blocks), reach_(reach), rank_(rank()) {
+    if (!(reach >= 0))
+        throw InputError(
+            fmt::format("the DEM exchange's coupling reach {:g} m must be ≥ 0", reach));
     if (blocks_.ranks() != size())
         throw InputError(
             fmt::format("the DEM blocks are {} for {} ranks", blocks_.ranks(), size()));
@@ -205,7 +247,8 @@ void DemExchange::migrate(dem::System& s) {
     const auto& P = s.particles();
     // The contact range is taken anew at each build (grains may have grown), and with it the
     // neighbour blocks (the same relation on every rank: block distances are symmetric).
-    const double range = 2 * parallel::max(s.largest_radius()) + s.skin();
+    // With a coupling reach, the ghosts also cover the blocks a grain's stencil reaches.
+    const double range = std::max(2 * parallel::max(s.largest_radius()), reach_) + s.skin();
     peers_ = blocks_.neighbours(rank_, range);
     const std::size_t np = peers_.size();
     auto peer_of = [&](int r) {
@@ -313,6 +356,61 @@ void DemExchange::refresh(dem::System& s) {
     }
     ++stats_.refreshes;
     stats_.refresh_s += seconds_since(t0);
+}
+
+void DemExchange::check_layout(const dem::System& s, std::span<double> values, int stride) const {
+    const std::size_t n = s.particles().size();
+    if (stride < 1 || values.size() != n * std::size_t(stride))
+        throw std::logic_error(fmt::format(
+            "DEM exchange: {} per-grain values with stride {} for {} grains (owned and ghosts)",
+            values.size(), stride, n));
+    std::size_t ghosts_end = s.owned_count();
+    for (std::size_t k = 0; k < peers_.size(); ++k)
+        ghosts_end = std::max(ghosts_end, ghost_begin_[k] + ghost_count_[k]);
+    if (ghosts_end != n)
+        throw std::logic_error("DEM exchange: the grains changed since the last migration");
+}
+
+void DemExchange::sum_to_owners(const dem::System& s, std::span<double> values, int stride) {
+    check_layout(s, values, stride);
+    const std::size_t np = peers_.size(), w = std::size_t(stride);
+    // To each peer the values of its grains held here as ghosts; back, in send_ order, the
+    // values of this rank's grains held there.
+    std::vector<std::vector<std::byte>> out(np);
+    std::vector<std::size_t> sizes(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        const std::size_t n = ghost_count_[k] * w * sizeof(double);
+        out[k].resize(n);
+        if (n) std::memcpy(out[k].data(), values.data() + ghost_begin_[k] * w, n);
+        sizes[k] = send_[k].size() * w * sizeof(double);
+    }
+    const auto in = exchange_with(peers_, out, sizes);
+    for (std::size_t k = 0; k < np; ++k) {  // ascending ranks: a fixed order of the additions
+        for (std::size_t q = 0; q < send_[k].size(); ++q)
+            for (std::size_t j = 0; j < w; ++j) {
+                double add;
+                std::memcpy(&add, in[k].data() + (q * w + j) * sizeof(double), sizeof add);
+                values[std::size_t(send_[k][q]) * w + j] += add;
+            }
+    }
+}
+
+void DemExchange::copy_to_ghosts(const dem::System& s, std::span<double> values, int stride) {
+    check_layout(s, values, stride);
+    const std::size_t np = peers_.size(), w = std::size_t(stride);
+    std::vector<std::vector<std::byte>> out(np);
+    std::vector<std::size_t> sizes(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        out[k].resize(send_[k].size() * w * sizeof(double));
+        for (std::size_t q = 0; q < send_[k].size(); ++q)
+            std::memcpy(out[k].data() + q * w * sizeof(double),
+                        values.data() + std::size_t(send_[k][q]) * w, w * sizeof(double));
+        sizes[k] = ghost_count_[k] * w * sizeof(double);
+    }
+    const auto in = exchange_with(peers_, out, sizes);
+    for (std::size_t k = 0; k < np; ++k)
+        if (!in[k].empty())
+            std::memcpy(values.data() + ghost_begin_[k] * w, in[k].data(), in[k].size());
 }
 
 // ---- gathering on rank 0 -----------------------------------------------------------------

@@ -263,3 +263,16 @@ add_test(NAME mpi.unresolved_frames
          COMMAND sh -c "rm -rf ${MPI_WORK}/unresolved_frames && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_settling.toml --set output.vtk=true --set output.interval=0.06 --out ${MPI_WORK}/unresolved_frames --quiet > /dev/null && cd ${MPI_WORK}/unresolved_frames && ls unresolved_settling_fluid_00000288_p0.vti unresolved_settling_fluid_00000288_p1.vti && grep -c '<Piece ' unresolved_settling_fluid_00000288.pvti && grep -c 'fluid_[0-9]*.pvti' unresolved_settling.pvd")
 set_tests_properties(mpi.unresolved_frames PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "_p1.vti\n2\n3\n"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+
+# GoogleTest cases that run on several ranks (tests/mpi/unit/: the divided grains' per-grain
+# exchanges), on 2 and 4 ranks; each rank checks its share and any failing rank fails the run.
+file(GLOB BRIDGELB_MPI_UNIT_TESTS CONFIGURE_DEPENDS ${MPI_DIR}/unit/*.cpp)
+add_executable(bridgelb_mpi_unit_tests ${BRIDGELB_MPI_UNIT_TESTS})
+target_link_libraries(bridgelb_mpi_unit_tests PRIVATE GTest::gtest)
+bridgelb_link_whole(bridgelb_mpi_unit_tests)
+foreach(np 2 4)
+  add_test(NAME mpi.unit_np${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:bridgelb_mpi_unit_tests>)
+  set_tests_properties(mpi.unit_np${np} PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()

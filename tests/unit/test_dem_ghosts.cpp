@@ -7,6 +7,7 @@
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/system.hpp"
+#include "bridgelb/parallel/decomposition.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
 
 using namespace bridgelb;
@@ -140,4 +141,49 @@ TEST(DemBlocks, NeighboursAreTheBlocksWithinTheContactRange) {
             const auto back = d.neighbours(q, 1e-3);
             EXPECT_TRUE(std::find(back.begin(), back.end(), r) != back.end()) << r << " " << q;
         }
+}
+
+// The blocks of a decomposed lattice in space (what a coupled run divides its grains by): a
+// point belongs to the rank holding its cell, the cuts follow the balanced, unequal slabs, and
+// distance and neighbours see the unequal widths.
+TEST(DemBlocks, LatticeBlocksOwnTheGrainsOfTheirCells) {
+    using parallel::DemBlocks;
+    constexpr int NX = 30, NY = 8, NZ = 6;
+    // Solid in the first 10 planes of x but a corner: the fluid-cell balance cuts x unequally.
+    std::vector<std::uint8_t> flags(std::size_t(NX) * NY * NZ, 0);
+    for (int z = 0; z < NZ; ++z)
+        for (int y = 0; y < NY; ++y)
+            for (int x = 0; x < 10; ++x)
+                if (y > 1 || z > 1) flags[std::size_t(x + NX * (y + NY * z))] = 1;
+    const auto d =
+        parallel::Decomposition::balanced({NX, NY, NZ}, {false, false, false}, 3, {3, 1, 1}, flags);
+    ASSERT_EQ(d.cuts(0).size(), 4u);
+    ASSERT_GT(d.cuts(0)[2] - d.cuts(0)[1], 0);
+    ASSERT_NE(d.cuts(0)[1], 10) << "the cuts should be unequal for this test";
+    const Vec3 origin(-2e-3, 1e-3, 0.5e-3);
+    const double dx = 0.25e-3;
+    const auto b = DemBlocks::lattice(d, origin, dx);
+    EXPECT_EQ(b.grid(), (std::array<int, 3>{3, 1, 1}));
+    for (int z = 0; z < NZ; ++z)
+        for (int y = 0; y < NY; ++y)
+            for (int x = 0; x < NX; ++x) {
+                const Vec3 centre = origin + Vec3(x + 0.5, y + 0.5, z + 0.5) * dx;
+                const Vec3 low = origin + Vec3(x + 1e-6, y + 1e-6, z + 1e-6) * dx;
+                EXPECT_EQ(b.owner(centre), d.owner(x, y, z)) << x << " " << y << " " << z;
+                EXPECT_EQ(b.owner(low), d.owner(x, y, z)) << x << " " << y << " " << z;
+            }
+    EXPECT_EQ(b.owner(origin + Vec3(-5, 3, 3) * dx), 0);  // beyond the box: the outer blocks
+    EXPECT_EQ(b.owner(origin + Vec3(NX + 5, 3, 3) * dx), 2);
+    // The middle block spans [cut1, cut2): a point 1.5 cells before cut1 is 1.5 dx away.
+    const double c1 = origin.x() + d.cuts(0)[1] * dx;
+    EXPECT_NEAR(b.distance(1, Vec3(c1 - 1.5 * dx, 1e-3, 1e-3)), 1.5 * dx, 1e-15);
+    EXPECT_EQ(b.distance(0, Vec3(c1 - 1.5 * dx, 1e-3, 1e-3)), 0.0);
+    // Neighbours: block 0 reaches block 2 once the range exceeds the middle block's width.
+    const double middle = (d.cuts(0)[2] - d.cuts(0)[1]) * dx;
+    EXPECT_EQ(b.neighbours(0, 0.5 * middle), (std::vector<int>{1}));
+    EXPECT_EQ(b.neighbours(0, 1.01 * middle), (std::vector<int>{1, 2}));
+    EXPECT_NE(b.describe().find("3×1×1, cut at x "), std::string::npos) << b.describe();
+    // An equal split describes its widths, as before.
+    const auto e = DemBlocks::split(Vec3(0, 0, 0), Vec3(10e-3, 4e-3, 4e-3), 2, {2, 1, 1}, 1e-3);
+    EXPECT_EQ(e.describe(), "2×1×1, blocks 5 × 4 × 4 mm");
 }

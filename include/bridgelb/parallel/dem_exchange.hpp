@@ -10,9 +10,17 @@
 // to a neighbour block only (point to point; the blocks within the contact range). An owned–ghost
 // pair is evaluated on both ranks, each keeping the force on its own grain, so no force is sent
 // back. dem::System sees this only through dem::Exchange; MPI stays in parallel/.
+//
+// For a coupled run the blocks can be the lattice's own (DemBlocks::lattice), and a grain is
+// also a ghost wherever its coupling stencil reaches (DemExchange's `reach`): every rank whose
+// cells a grain's kernel covers then holds the grain, sums its kernel cells' share, and
+// sum_to_owners / copy_to_ghosts complete such per-grain values between the ranks holding the
+// grain only (point to point, as the refresh).
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bridgelb/core/vec3.hpp"
@@ -20,14 +28,23 @@
 
 namespace bridgelb::parallel {
 
-/// Equal blocks of a box over a rank grid A×B×C (rank = a + A (b + B c)).
+class Decomposition;
+
+/// Blocks of space over a rank grid A×B×C (rank = a + A (b + B c)), cut along each axis at
+/// given planes; the outer faces extend to infinity (a grain beyond the box is in the block
+/// next to it).
 class DemBlocks {
   public:
-    /// grid = {0, 0, 0}: the factorisation of `ranks` with the least cut area. InputError
-    /// (naming --ranks-grid) when a block is narrower than `range` along a cut axis: its ghosts
-    /// would then come from beyond its face neighbours.
+    /// Equal blocks of the box [lo, hi]. grid = {0, 0, 0}: the factorisation of `ranks` with
+    /// the least cut area. InputError (naming --ranks-grid) when a block is narrower than
+    /// `range` along a cut axis: its ghosts would then come from beyond its face neighbours.
     static DemBlocks split(const Vec3& lo, const Vec3& hi, int ranks, std::array<int, 3> grid,
                            double range);
+    /// The blocks of a decomposed lattice in space (cell i spans [origin + i dx, origin +
+    /// (i + 1) dx)), so that a grain belongs to the rank holding the cell of its centre. Blocks
+    /// narrower than a grain's range are allowed: their neighbours then include the blocks
+    /// beyond the face ones. The lattice's periodic seams are not joined (the DEM has none).
+    static DemBlocks lattice(const Decomposition& d, const Vec3& origin, double dx);
     int ranks() const { return grid_[0] * grid_[1] * grid_[2]; }
     const std::array<int, 3>& grid() const { return grid_; }
     /// The rank whose block holds x (a point outside the box: the nearest block).
@@ -42,8 +59,14 @@ class DemBlocks {
     std::string describe() const;
 
   private:
-    Vec3 lo_ = Vec3::Zero(), width_ = Vec3::Ones();
+    /// Per axis the block boundaries, grid + 1 ascending values (the outer two bound the box
+    /// the blocks were made for; owner and distance treat them as infinitely far).
+    std::array<std::vector<double>, 3> bounds_{std::vector<double>{0, 1}, std::vector<double>{0, 1},
+                                               std::vector<double>{0, 1}};
     std::array<int, 3> grid_{1, 1, 1};
+    std::array<int, 3> coords(int rank) const;
+    /// The block's extent along axis k, its outer faces at ±infinity.
+    std::pair<double, double> extent(int rank, int k) const;
 };
 
 /// Communication figures of a run so far (this rank's).
@@ -59,7 +82,9 @@ struct DemExchangeStats {
 
 class DemExchange final : public dem::Exchange {
   public:
-    explicit DemExchange(DemBlocks blocks);
+    /// reach (m): a grain is also a ghost on every block within reach (+ the skin) of its
+    /// centre, not only within the contact range: the coupling's stencil of a coupled run.
+    explicit DemExchange(DemBlocks blocks, double reach = 0);
     bool any(bool local) override;
     double min(double local) override;
     void max(std::span<double> values) override;
@@ -70,8 +95,19 @@ class DemExchange final : public dem::Exchange {
     const DemBlocks& blocks() const { return blocks_; }
     const DemExchangeStats& stats() const { return stats_; }
 
+    // Per-grain values between the ranks holding a grain, laid out as s.particles() (owned
+    // grains, then the ghosts), `stride` doubles a grain; valid between two migrations (the
+    // layout of the last one). Collective; messages to the neighbour blocks only.
+    /// Each owned grain's values += those its ghosts hold on the other ranks, added in
+    /// ascending rank order after its own; the ghosts' values are left as they are.
+    void sum_to_owners(const dem::System& s, std::span<double> values, int stride);
+    /// Each ghost's values become its owner's.
+    void copy_to_ghosts(const dem::System& s, std::span<double> values, int stride);
+
   private:
+    void check_layout(const dem::System& s, std::span<double> values, int stride) const;
     DemBlocks blocks_;
+    double reach_ = 0;
     int rank_ = 0;
     std::vector<int> peers_;                ///< neighbours at the last migration (ascending)
     std::vector<std::vector<int>> send_;    ///< per peer: owned grains it holds copies of

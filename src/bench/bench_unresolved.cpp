@@ -77,7 +77,7 @@ int bench_unresolved(const bench::Options& o) {
             ml[i] = p.m[i] / (rho_f * dx * dx * dx);
             other[i] = ml[i] * conv.to_lattice_acceleration(1.0) * prm.gravity;
         }
-        cpl.before_fluid(fl, unresolved::GrainsView{xl, vl, dl, ml, {}, other, {}});
+        cpl.before_fluid(fl, unresolved::GrainsView{xl, vl, dl, ml, {}, other, {}, {}});
         auto t1 = clk::now();
         fl.step();
         auto t2 = clk::now();

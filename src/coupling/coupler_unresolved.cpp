@@ -75,7 +75,7 @@ class UnresolvedCoupler final : public Coupler {
     void before_fluid(const dem::System& dem) override {
         load_grains(dem);
         vprev_ = dem.particles().v;
-        unresolved::GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_, gap_};
+        unresolved::GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_, gap_, {}};
         cpl_.before_fluid(*fs_.fluid, gv, gradp_, grav_);  // ρ_lat = 1: ρ_f ε g = ε g_lat
     }
 

@@ -83,7 +83,7 @@ void Coupling::sort_grains(std::size_t N) {
     // straddles blocks: sampled). Every rank finds the same answer from the cuts.
     home_.assign(N, kMine);
     sample_at_.assign(N + 1, 0);
-    if (!decomposed_) return;
+    if (!decomposed_ || place_.to_owners) return;  // divided grains: partial sums, no samples
     const auto& g = place_.global;
     const auto& cuts = place_.cuts;
     const int A = int(cuts[0].size()) - 1, B = int(cuts[1].size()) - 1;  // grid A×B×C
@@ -334,6 +334,11 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     // blocks from samples of the fields at its cells, each taken by the rank holding the cell.
     // Both go to the other ranks in one exact sum (each value nonzero on one rank), so every
     // rank holds every grain's sums, in one rank's order and bits.
+    const bool divided = decomposed_ && bool(place_.to_owners);
+    const bool have_ghosts = divided && g.ghost.size() == N;
+    ghost_.assign(N, 0);
+    if (have_ghosts) std::copy(g.ghost.begin(), g.ghost.end(), ghost_.begin());
+    auto is_ghost = [&](std::size_t i) { return ghost_[i] != 0; };
     sort_grains(N);
     const std::size_t S = std::size_t(sample_at_[N]);
     sums_.assign((N + S) * kSamples, 0.0);
@@ -342,12 +347,17 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
         for (int a = 0; a < 3; ++a)
             v[2 + a] = U[3 * c + a], v[5 + a] = gradrho_[3 * c + a], v[8 + a] = lapu_[3 * c + a];
     };
-    // the sums of grain i, entry k's fields from at(k, v)
+    // the sums of grain i, entry k's fields from at(k, v) (an `at` returning false skips the
+    // entry: divided grains, another rank's cell)
     auto sum_grain = [&](std::size_t i, auto&& at, double* out) {
         double e = 0, nu = 0, v[kSamples];
         Vec3 u = Vec3::Zero(), gp = Vec3::Zero(), lu = Vec3::Zero();
         for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-            at(k, v);
+            if constexpr (std::is_same_v<decltype(at(k, v)), bool>) {
+                if (!at(k, v)) continue;
+            } else {
+                at(k, v);
+            }
             const double wt = w_[k].w;
             e += wt * v[0];
             nu += wt * v[1];
@@ -362,21 +372,37 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
         for (int a = 0; a < 3; ++a) out[2 + a] = u[a], out[5 + a] = gp[a], out[8 + a] = lu[a];
     };
     double* const samples = sums_.data() + N * kSamples;
+    if (divided) {
+        // Each holder sums the grain's cells of its block (entries in order); the owner adds
+        // the others' (one exchange between the holders), then runs the arithmetic below.
 #pragma omp parallel for schedule(static) if (N > 256)
-    for (std::size_t i = 0; i < N; ++i) {
-        if (home_[i] == kMine)
+        for (std::size_t i = 0; i < N; ++i)
             sum_grain(
-                i, [&](std::int64_t k, double* v) { fields_at(local_[std::size_t(k)], v); },
+                i,
+                [&](std::int64_t k, double* v) {
+                    const auto c = local_[std::size_t(k)];
+                    if (c >= 0) fields_at(c, v);
+                    return c >= 0;
+                },
                 &sums_[i * kSamples]);
-        else if (home_[i] == kStraddles)
-            for (auto k = start_[i]; k < start_[i + 1]; ++k)
-                if (const auto c = local_[std::size_t(k)]; c >= 0)
-                    fields_at(c, samples + (sample_at_[i] + k - start_[i]) * kSamples);
+        place_.to_owners(std::span<double>(sums_.data(), N * kSamples), kSamples);
+    } else {
+#pragma omp parallel for schedule(static) if (N > 256)
+        for (std::size_t i = 0; i < N; ++i) {
+            if (home_[i] == kMine)
+                sum_grain(
+                    i, [&](std::int64_t k, double* v) { fields_at(local_[std::size_t(k)], v); },
+                    &sums_[i * kSamples]);
+            else if (home_[i] == kStraddles)
+                for (auto k = start_[i]; k < start_[i + 1]; ++k)
+                    if (const auto c = local_[std::size_t(k)]; c >= 0)
+                        fields_at(c, samples + (sample_at_[i] + k - start_[i]) * kSamples);
+        }
     }
-    if (decomposed_) place_.complete(sums_);
+    if (decomposed_ && !divided) place_.complete(sums_);
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i)
-        if (home_[i] == kStraddles)
+        if (!divided && home_[i] == kStraddles)
             sum_grain(
                 i,
                 [&](std::int64_t k, double* v) {
@@ -392,6 +418,7 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
     const double cs2 = 1.0 / 3.0;
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
+        if (is_ghost(i)) continue;  // its owner's arithmetic, below
         const double* v = &sums_[i * kSamples];
         const double e = v[0], nu = v[1];
         const Vec3 u(v[2], v[3], v[4]), gp(v[5], v[6], v[7]), lu(v[8], v[9], v[10]);
@@ -415,6 +442,24 @@ void Coupling::before_fluid(lbm::Fluid<double>& fl, const GrainsView& g, const V
             if (!g.other.empty()) G += g.other[i];
             vt_[i] = g.v[i] + G / m;
         }
+    }
+    if (divided) {
+        // The copies spread their owner's drag: β', ṽ and f_exp from the owner.
+        std::vector<double> drag(7 * N);
+        for (std::size_t i = 0; i < N; ++i) {
+            drag[7 * i] = beta_[i];
+            for (int a = 0; a < 3; ++a)
+                drag[7 * i + 1 + std::size_t(a)] = vt_[i][a],
+                                 drag[7 * i + 4 + std::size_t(a)] = fexp_[i][a];
+        }
+        place_.to_ghosts(drag, 7);
+        for (std::size_t i = 0; i < N; ++i)
+            if (is_ghost(i)) {
+                beta_[i] = drag[7 * i];
+                for (int a = 0; a < 3; ++a)
+                    vt_[i][a] = drag[7 * i + 1 + std::size_t(a)],
+                    fexp_[i][a] = drag[7 * i + 4 + std::size_t(a)];
+            }
     }
     // 5. spread, into the fluid's own fields: its per-cell force F is the force density that
     //    scales with ε (ρ_f ε g), then the explicit exchange −Σ W f_exp and the drag's known part
@@ -471,8 +516,25 @@ void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) 
         return u;
     };
     const auto eps = fl.void_fraction();
+    const bool divided = decomposed_ && bool(place_.to_owners);
+    if (divided) {
+        // Each holder's share over its cells, added on the owner (as before the step).
+#pragma omp parallel for schedule(static) if (N > 256)
+        for (std::size_t i = 0; i < N; ++i) {
+            Vec3 u = Vec3::Zero();
+            for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+                const auto c = local_[std::size_t(k)];
+                if (c < 0) continue;
+                const double we = w_[k].w / eps[c];
+                for (int a = 0; a < 3; ++a) u[a] += we * U[3 * c + a];
+            }
+            for (int a = 0; a < 3; ++a) after_[i * kSamplesAfter + std::size_t(a)] = u[a];
+        }
+        place_.to_owners(std::span<double>(after_.data(), N * kSamplesAfter), kSamplesAfter);
+    }
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
+        if (divided) continue;
         if (home_[i] == kMine) {
             const Vec3 u = sum_grain(i, [&](std::int64_t k, double& e, double* v) {
                 const auto c = local_[std::size_t(k)];
@@ -487,22 +549,26 @@ void Coupling::after_fluid(const lbm::Fluid<double>& fl, std::span<Vec3> force) 
                         samples[(sample_at_[i] + k - start_[i]) * kSamplesAfter + a] = U[3 * c + a];
         }
     }
-    if (decomposed_) place_.complete(after_);
+    if (decomposed_ && !divided) place_.complete(after_);
 #pragma omp parallel for schedule(static) if (N > 256)
     for (std::size_t i = 0; i < N; ++i) {
         Vec3 u(after_[i * kSamplesAfter], after_[i * kSamplesAfter + 1],
                after_[i * kSamplesAfter + 2]);
-        if (home_[i] == kStraddles)
+        if (!divided && home_[i] == kStraddles)
             u = sum_grain(i, [&](std::int64_t k, double& e, double* v) {
                 const std::size_t at = std::size_t(sample_at_[i] + k - start_[i]);
                 e = eps_samples[at * kSamples];
                 for (int a = 0; a < 3; ++a) v[a] = samples[at * kSamplesAfter + std::size_t(a)];
             });
+        if (divided && ghost_[i]) {  // its owner's load
+            ub_i_[i] = Vec3::Zero(), fd_i_[i] = Vec3::Zero(), force[i] = Vec3::Zero();
+            continue;
+        }
         ub_i_[i] = u;
         fd_i_[i] = beta_[i] * (u - vt_[i]);
         force[i] = fd_i_[i] + fexp_[i];
     }
-    Vec3 gx = Vec3::Zero();
+    Vec3 gx = Vec3::Zero();  // divided grains: this rank's own grains
     for (std::size_t i = 0; i < N; ++i) gx += force[i];
     grain_ex_ = gx;
 #ifndef NDEBUG

@@ -350,7 +350,7 @@ ModeForces unresolved_forces(const FrozenConfig& c, const UnresolvedSetup& s, co
         xl[i] = Vec3(c.x[i][0], c.x[i][1], c.x[i][2]) / dx_d;  // cells span [i, i+1)
         dl[i] = c.d[i] * d_cells;
     }
-    const unresolved::GrainsView gv{xl, vl, dl, ml, fixed, {}, {}};
+    const unresolved::GrainsView gv{xl, vl, dl, ml, fixed, {}, {}, {}};
     unresolved::CouplingOptions o;
     o.law = s.law, o.kernel_width = s.kernel_width;
     unresolved::validate(o);

@@ -59,7 +59,7 @@ double run_steady(lbm::Fluid<>& fl, const Step& step, double tol, long long max_
                   long long& steps, bool& converged) {
     unresolved::Coupling cpl;
     std::vector<Vec3> none;
-    const unresolved::GrainsView no_grains{none, none, {}, {}, {}, {}, {}};
+    const unresolved::GrainsView no_grains{none, none, {}, {}, {}, {}, {}, {}};
     std::vector<Vec3> loads;
     auto flux = [&] { return fl.volume_flux(0, 0); };
     double prev = -1;

@@ -165,7 +165,7 @@ TEST(UnresolvedCoupling, GrainsGainWhatTheFluidLoses) {
     std::vector<Vec3> f(N);
     auto p0 = fl.population_momentum();
     for (int s = 0; s < 30; ++s) {
-        c.before_fluid(fl, GrainsView{x, v, d, m, {}, other, {}});
+        c.before_fluid(fl, GrainsView{x, v, d, m, {}, other, {}, {}});
         fl.step();
         c.after_fluid(fl, f);
         const Vec3 fx = c.fluid_exchange(fl), gx = c.grain_exchange();
@@ -249,7 +249,7 @@ TEST(UnresolvedWallCorrection, ScalesTheDragOfBothGrainAndFluid) {
         std::vector<double> d{0.8}, m{1.0}, g{gap};
         std::vector<std::uint8_t> fixed{1};
         Coupling c(o);
-        c.before_fluid(fl, GrainsView{x, v, d, m, fixed, {}, g});
+        c.before_fluid(fl, GrainsView{x, v, d, m, fixed, {}, g, {}});
         fl.step();
         c.after_fluid(fl, f);
         EXPECT_LT((c.fluid_exchange(fl) + c.grain_exchange()).norm(), 1e-14);

@@ -26,6 +26,11 @@
 // its own block, the samples are completed over the ranks (each cell's on one rank: an exact
 // sum), and every rank then runs the per-grain arithmetic of one rank on the same values, so
 // the loads are those of one rank, bit for bit. Each rank spreads into its own cells only.
+// With the grains divided between the ranks (BlockPlace::to_owners) a rank holds only the
+// grains whose kernel reaches its block: it sums each grain's kernel cells of its own block,
+// the owner adds the other holders' sums and runs the per-grain arithmetic, and the holders get
+// the drag back to spread. The loads then agree with one rank's to round-off (the sums are
+// added in another order), not bit for bit.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -60,6 +65,9 @@ struct GrainsView {
     std::span<const std::uint8_t> fixed;   ///< empty: none fixed
     std::span<const Vec3> other;           ///< other known forces over the step (gravity, contacts), or empty
     std::span<const double> wall_gap;      ///< gap to the nearest wall over d; empty: no correction
+    /// Divided grains (BlockPlace::to_owners): 1 for a grain held as a copy of another rank's
+    /// (its loads are its owner's); empty: every grain given is this rank's.
+    std::span<const std::uint8_t> ghost;
 };
 
 /// Periodic axes of a fluid (both faces of the axis periodic).
@@ -82,6 +90,13 @@ struct BlockPlace {
     std::function<std::array<std::vector<double>, 6>(std::span<const double>, int)> ghosts;
     /// Σ over the ranks in place, each element nonzero on one rank at most (exact).
     std::function<void(std::span<double>)> complete;
+    /// Grains divided between the ranks (both set, or neither): this rank is given the grains
+    /// whose kernel reaches its cells, its own and copies of others' (GrainsView::ghost), and
+    /// per-grain values (laid out as the grains given, `stride` doubles a grain) cross only
+    /// between the ranks holding a grain: to_owners adds the copies' values to their owner's,
+    /// to_ghosts gives the copies their owner's (parallel::DemExchange). Empty: every rank is
+    /// given every grain and `complete` sums over all ranks.
+    std::function<void(std::span<double>, int)> to_owners, to_ghosts;
 };
 
 class Coupling {
@@ -107,7 +122,8 @@ public:
     /// fluid's fields (one pass over the box: a diagnostic, not part of the step; on a block,
     /// its cells' share).
     Vec3 fluid_exchange(const lbm::Fluid<double>& fl) const;
-    Vec3 grain_exchange() const { return grain_ex_; }   ///< Σ_i of the forces on the grains
+    /// Σ_i of the forces on the grains (divided grains: on this rank's own)
+    Vec3 grain_exchange() const { return grain_ex_; }
     const std::vector<double>& grain_eps() const { return eps_i_; }
     const std::vector<double>& grain_reynolds() const { return re_i_; }
     const std::vector<Vec3>& grain_fluid_velocity() const { return ub_i_; }  ///< ū_i (after fluid)
@@ -123,6 +139,7 @@ public:
     static constexpr std::uint8_t kMine = 0, kOther = 1, kStraddles = 2;
     void sort_grains(std::size_t n);
     std::vector<std::uint8_t> home_;
+    std::vector<std::uint8_t> ghost_;      // per grain: a copy of another rank's (divided grains)
     std::vector<std::int64_t> sample_at_;  // per grain: its first sample (straddling grains)
     std::vector<double> sums_;             // per grain the sums before the step, then the samples
     std::vector<double> after_;            // per grain u after the step, then the samples

@@ -77,6 +77,12 @@ int main(int argc, char** argv) {
     run->add_option("--ranks-grid", ranks_grid,
                     "MPI rank grid AxBxC over the lattice (mpirun -np A·B·C; default: automatic, "
                     "balanced by fluid cells)");
+    std::string grains = "replicated";
+    run->add_option(
+           "--grains", grains,
+           "on MPI ranks: \"replicated\" (every rank steps every grain; bitwise one rank's) "
+           "or \"divided\" (each rank its block's grains; unresolved mode)")
+        ->check(CLI::IsMember({"replicated", "divided"}));
 
     auto* check =
         app.add_subcommand("check", "validate a case and print its lattice units, Ma, Re, tau");
@@ -216,6 +222,7 @@ int main(int argc, char** argv) {
             RunOptions o;
             o.out_dir = out_dir, o.threads = threads, o.progress = !quiet, o.restart = restart;
             if (!ranks_grid.empty()) o.ranks_grid = parallel::parse_ranks_grid(ranks_grid);
+            o.divide_grains = grains == "divided";
             return run_case_file(run_case, sets, o);
         }
         if (*check) return check_case_file(check_case, check_sets);

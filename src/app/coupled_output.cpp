@@ -14,6 +14,7 @@
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/parallel/digest.hpp"
 #include "bridgelb/study/fields.hpp"
 #include "bridgelb/study/monitors.hpp"
@@ -123,6 +124,10 @@ std::string CoupledOutput::faces_left() const {
 }
 
 void CoupledOutput::region_counts(long long& wellbore, long long& fracture) const {
+    if (divided_) {  // rank 0's snapshot, given to every rank by monitor()
+        wellbore = regions_[0], fracture = regions_[1];
+        return;
+    }
     wellbore = (long long)snap_.regions.wellbore,
     fracture = (long long)(snap_.regions.fracture + snap_.regions.lost);
 }
@@ -133,8 +138,26 @@ long long CoupledOutput::other_out() const {
     return n;
 }
 
+CoupledOutput::Grains CoupledOutput::gather() const {
+    Grains g;
+    if (!divided_) return g;
+    g.gathered = parallel::gather_grains(dem_);
+    g.contacts = parallel::gather_contacts(dem_);
+    // a grain's loads of the step are those it carries into the DEM (the unresolved mode's
+    // hydrodynamic loads as they are; coupling/coupler.hpp, grain_loads)
+    g.fh = g.gathered.fext, g.th = g.gathered.text;
+    return g;
+}
+
 void CoupledOutput::monitor() {
-    snap_ = study::take_snapshot(p_.frame, dem_.particles(), dem_.contacts(), bo_, pair_gap_);
+    if (divided_) {
+        present_ = parallel::sum(std::int64_t(dem_.owned_count()));
+        const Grains g = gather();
+        if (root_) snap_ = study::take_snapshot(p_.frame, g.gathered, g.contacts, bo_, pair_gap_);
+    } else {
+        present_ = (long long)dem_.particles().size();
+        snap_ = study::take_snapshot(p_.frame, dem_.particles(), dem_.contacts(), bo_, pair_gap_);
+    }
     study::LossSample ls;
     ls.t = st_.time, ls.q_out = st_.q_loss, ls.passed_volume = st_.cumulative_loss;
     coupler_.fill_pressure(pressure_buf_, flags_buf_);
@@ -142,6 +165,24 @@ void CoupledOutput::monitor() {
         p_.frame,
         study::CellField{s_.origin, conv_.dx(), s_.nx, s_.ny, s_.nz, pressure_buf_, flags_buf_});
     study::fill_grain_fields(ls, snap_, std::size_t(lost()));
+    if (divided_) {  // rank 0's snapshot for every rank's monitor (the run's end criteria read it)
+        double v[9] = {
+            double(ls.n_wellbore),
+            double(ls.n_fracture),
+            double(ls.n_lost),
+            double(ls.n_bridges),
+            ls.plug_front,
+            ls.bridge_wall_force,
+            double(snap_.regions.wellbore),
+            double(snap_.regions.fracture + snap_.regions.lost),
+            snap_.bridges.bridges.empty() ? 0.0 : double(snap_.bridges.bridges.front().grains)};
+        parallel::broadcast(v);
+        ls.n_wellbore = std::size_t(v[0]), ls.n_fracture = std::size_t(v[1]);
+        ls.n_lost = std::size_t(v[2]), ls.n_bridges = std::size_t(v[3]);
+        ls.plug_front = v[4], ls.bridge_wall_force = v[5];
+        regions_[0] = (long long)v[6], regions_[1] = (long long)v[7];
+        first_bridge_grains_ = (long long)v[8];
+    }
     const study::LossRow& row = st_.loss->add(ls);
     if (std::isfinite(row.q_ratio)) last_ratio_ = row.q_ratio;
     st_.q0 = st_.loss->q0(), st_.q0_fixed = st_.loss->q0_frozen();
@@ -149,8 +190,9 @@ void CoupledOutput::monitor() {
         st_.bridge.formed = true;
         st_.bridge.time = st_.loss->first_bridge_time();
         st_.bridge.distance = st_.loss->first_bridge_distance();
-        st_.bridge.grains =
-            snap_.bridges.bridges.empty() ? 0 : snap_.bridges.bridges.front().grains;
+        st_.bridge.grains = divided_                        ? std::size_t(first_bridge_grains_)
+                            : snap_.bridges.bridges.empty() ? 0
+                                                            : snap_.bridges.bridges.front().grains;
         st_.bridge.q_over_q0 = last_ratio_;
     }
     std::string line = study::LossMonitor::csv_row(row);
@@ -222,14 +264,18 @@ void CoupledOutput::write_fluid() {
 
 void CoupledOutput::write_grains() {
     grains_out_.last = st_.step;
-    if (!root_) return;  // every rank holds the same grains: rank 0 writes them
+    const Grains g = gather();  // divided grains: on rank 0 (collective)
+    if (!root_) return;         // replicated grains: every rank holds them all, rank 0 writes them
     meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
-    const auto& P = dem_.particles();
+    const auto& P = particles_of(g);
     const std::size_t n = P.size();
     fh_.resize(n, Vec3::Zero()), th_.resize(n, Vec3::Zero());
+    const std::vector<Vec3>& fh = divided_ ? g.fh : fh_;
+    const std::vector<Vec3>& th = divided_ ? g.th : th_;
+    const auto& contacts = divided_ ? g.contacts : dem_.contacts();
     // Clusters and bridges of the grains as they are now (the last monitor sample may be of
     // other grains: some injected or gone since), by the study's detector (study/bridges.hpp).
-    const study::Snapshot now = study::take_snapshot(p_.frame, P, dem_.contacts(), bo_, pair_gap_);
+    const study::Snapshot now = study::take_snapshot(p_.frame, P, contacts, bo_, pair_gap_);
     std::vector<double> cluster(n, -1);
     std::vector<long long> bridge(n, -1);  // the bridge's label (its smallest grain id), −1 none
     for (std::size_t i = 0; i < n; ++i) {
@@ -239,30 +285,39 @@ void CoupledOutput::write_grains() {
             bridge[i] = now.bridges.clusters[std::size_t(k)].label;
     }
     dem::ExtraPointData extra;
-    extra.vectors = {{"hydrodynamic_force [N]", fh_}, {"hydrodynamic_torque [N m]", th_}};
+    extra.vectors = {{"hydrodynamic_force [N]", fh}, {"hydrodynamic_torque [N m]", th}};
     extra.scalars = {{"cluster", cluster},
                      {"bridge", std::vector<double>(bridge.begin(), bridge.end())}};
     const std::string file = fmt::format("{}_grains_{:08d}.vtp", name_, st_.step);
-    dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
+    if (divided_)
+        dem::write_particles_vtp(opt_.out_dir + "/" + file, P, meta_, extra);
+    else
+        dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
     pvd_->add(st_.time, file, 1);
     if (contacts_) {
         const std::string cfile = fmt::format("{}_contacts_{:08d}.vtp", name_, st_.step);
-        dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, dem_, meta_, {{"bridge", bridge}});
+        if (divided_)
+            dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, contacts, n, meta_,
+                                    {{"bridge", bridge}});
+        else
+            dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, dem_, meta_, {{"bridge", bridge}});
         pvd_->add(st_.time, cfile, 2);
     }
 }
 
 void CoupledOutput::write_grains_csv() {
     csv_out_.last = st_.step;
+    const Grains g = gather();  // divided grains: on rank 0 (collective)
     if (!root_) return;
-    const auto& P = dem_.particles();
+    const auto& P = particles_of(g);
     const std::size_t n = P.size();
     fh_.resize(n, Vec3::Zero());
+    const std::vector<Vec3>& fh = divided_ ? g.fh : fh_;
     // Per-grain hydrodynamic forces by stable id, for tools/compare_modes.py.
     for (std::size_t i = 0; i < n; ++i)
         grains_csv_ << fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                                   P.id[i], st_.time, fh_[i].x(), fh_[i].y(), fh_[i].z(),
-                                   P.x[i].x(), P.x[i].y(), P.x[i].z(), 2 * P.r[i]);
+                                   P.id[i], st_.time, fh[i].x(), fh[i].y(), fh[i].z(), P.x[i].x(),
+                                   P.x[i].y(), P.x[i].z(), 2 * P.r[i]);
     grains_csv_.flush();
 }
 
@@ -276,6 +331,21 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
     const auto& dem = dem_;
     long long wb, fr;
     region_counts(wb, fr);
+    // The grains present, their momentum and mean velocity: every rank's own (divided grains,
+    // summed over the ranks) or the one set every rank holds.
+    const auto& G = dem.particles();
+    long long present = 0;
+    Vec3 pg = Vec3::Zero(), vsum = Vec3::Zero();
+    for (std::size_t i = 0; i < G.size(); ++i) {
+        if (G.ghost[i]) continue;
+        ++present, pg += G.m[i] * G.v[i], vsum += G.v[i];
+    }
+    std::uint64_t digest = parallel::grains_digest(dem);
+    if (divided_) {
+        present = parallel::sum(std::int64_t(present));
+        for (int a = 0; a < 3; ++a) pg[a] = parallel::sum(pg[a]), vsum[a] = parallel::sum(vsum[a]);
+        digest = parallel::sum_wrapping(digest);
+    }
     nlohmann::json j;
     j["case"] = c.file();
     j["mode"] = mode_;
@@ -304,7 +374,7 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
                        {"in_fracture", fr},
                        {"lost", lost()},
                        {"out_other_faces", other_out()},
-                       {"present", dem.particles().size()}};
+                       {"present", present}};
         j["bridge"] = {{"formed", st.bridge.formed}};
         if (st.bridge.formed)
             j["bridge"].update({{"time_s", st.bridge.time},
@@ -313,21 +383,16 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
                                 {"loss_rate_ratio_at_bridge", st.bridge.q_over_q0}});
     } else {
         // No fracture: the domain is the one region, and no bridge, plug or Q/Q0 to report.
-        j["grains"] = {{"injected", st.injected},
-                       {"in_" + domain_region(), dem.particles().size()},
-                       {"present", dem.particles().size()}};
+        j["grains"] = {
+            {"injected", st.injected}, {"in_" + domain_region(), present}, {"present", present}};
         for (int f = 0; f < 6; ++f)
             if (open_face(p.face_type[f])) j["grains"]["left_through"][kFaceNames[f]] = st.left[f];
     }
     const Vec3 pf = coupler_.fluid_momentum();
-    Vec3 pg = Vec3::Zero();
-    for (std::size_t i = 0; i < dem.particles().size(); ++i)
-        pg += dem.particles().m[i] * dem.particles().v[i];
     j["momentum_kg_m_s"] = {{"fluid", {pf.x(), pf.y(), pf.z()}},
                             {"grains", {pg.x(), pg.y(), pg.z()}}};
     Vec3 vm = Vec3::Zero();
-    for (const Vec3& v : dem.particles().v) vm += v;
-    if (!dem.particles().v.empty()) vm /= double(dem.particles().v.size());
+    if (present > 0) vm = vsum / double(present);
     j["grains"]["mean_velocity_m_s"] = {vm.x(), vm.y(), vm.z()};
     // Each rank counts its block's cells (collective on ranks, as the summary is).
     j["viscosity_clamp_cell_steps"] = {{"low", parallel::sum(std::int64_t(st.clamped_low))},
@@ -338,7 +403,8 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
         j["study"]["fracture_volume_m3"] = p.frame.volume();
     }
     // parallel/digest.hpp: x, v, ω of every grain, equal across rank counts when they are
-    j["grains_digest"] = fmt::format("{:016x}", parallel::grains_digest(dem));
+    j["grains_digest"] = fmt::format("{:016x}", digest);
+    if (divided_) j["grains_on_ranks"] = "divided";
     coupler_.summarise(j);
     if (heat_) {
         j["thermal"] = heat_->summary();
@@ -363,11 +429,10 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
 std::string CoupledOutput::progress_monitors() const {
     const study::LossRow& row = st_.loss->rows().back();
     if (!p_.has_fracture)
-        return fmt::format(
-            " grains {} in the {}, {}{}", dem_.particles().size(), domain_region(), faces_left(),
-            p_.loss_face >= 0
-                ? fmt::format(", Q({}) = {:.3g} cm³/s", p_.loss_face_name(), row.s.q_out * 1e6)
-                : "");
+        return fmt::format(" grains {} in the {}, {}{}", present_, domain_region(), faces_left(),
+                           p_.loss_face >= 0 ? fmt::format(", Q({}) = {:.3g} cm³/s",
+                                                           p_.loss_face_name(), row.s.q_out * 1e6)
+                                             : "");
     long long wb, fr;
     region_counts(wb, fr);
     return fmt::format(
@@ -383,7 +448,7 @@ void CoupledOutput::verdict(const RunEnd& end, const Progress& progress) const {
         std::cout << fmt::format(
             "{} ({}): {} steps, t = {:.4g} s, {:.2f} MLUPS; grains: {} injected, {} in the {}, "
             "{}\n",
-            name_, mode_, st.step, st.time, progress.mlups(), st.injected, dem_.particles().size(),
+            name_, mode_, st.step, st.time, progress.mlups(), st.injected, present_,
             domain_region(), faces_left());
         std::cout << fmt::format("ended: {} ({})\n", end.reason, end.criterion);
         return;

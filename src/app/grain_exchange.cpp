@@ -1,6 +1,11 @@
 #include "bridgelb/app/grain_exchange.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "bridgelb/parallel/comm.hpp"
 
 namespace bridgelb::app {
 
@@ -45,8 +50,10 @@ bool GrainExchange::remove_leaving(dem::System& dem) {
                      (open_face(p_.face_type[2 * a + 1]) && x[a] > p_.box_hi[a] - reach && v > 0))
                 f = 2 * a + 1;
             if (f >= 0) {
-                st_.left[f] += 1;
-                gone.push_back(P.id[i]);
+                if (!P.ghost[i]) {  // a copy of another rank's grain is counted there
+                    st_.left[f] += 1;
+                    gone.push_back(P.id[i]);
+                }
                 return true;
             }
         }
@@ -55,6 +62,29 @@ bool GrainExchange::remove_leaving(dem::System& dem) {
     for (auto id : gone) st_.dv_prev.erase(id);
     return removed > 0;
 }
+
+namespace {
+// Every rank's points in rank order, the same list on every rank; `first`: where this rank's
+// start in it. Collective.
+std::vector<Vec3> every_ranks(const std::vector<Vec3>& mine, std::size_t& first) {
+    const auto counts = parallel::all_gather(std::int64_t(mine.size()));
+    std::int64_t most = 0;
+    for (auto n : counts) most = std::max(most, n);
+    std::vector<double> flat(3 * std::size_t(most), 0.0);
+    for (std::size_t k = 0; k < mine.size(); ++k)
+        for (int a = 0; a < 3; ++a) flat[3 * k + std::size_t(a)] = mine[k][a];
+    const auto gathered = parallel::all_gather(flat);  // the same length on every rank
+    std::vector<Vec3> all;
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+        if (int(r) == parallel::rank()) first = all.size();
+        for (std::int64_t k = 0; k < counts[r]; ++k) {
+            const std::size_t at = (r * std::size_t(most) + std::size_t(k)) * 3;
+            all.emplace_back(gathered[at], gathered[at + 1], gathered[at + 2]);
+        }
+    }
+    return all;
+}
+}  // namespace
 
 bool GrainExchange::inject(dem::System& dem, const coupling::Coupler& coupler) {
     auto& P = dem.particles();
@@ -68,12 +98,18 @@ bool GrainExchange::inject(dem::System& dem, const coupling::Coupler& coupler) {
             inj.set_speed(un / double(inlet_points_[k].size()));
         }
         const std::size_t before = P.size();
-        const std::size_t added = inj.step(dem);
+        const std::size_t added = inj.step(dem);  // on divided grains: every rank's count
         if (added > 0) {
             st_.injected += (long long)added;
-            if (inlet_fluid_)
-                for (std::size_t i = before; i < P.size(); ++i)
-                    P.v[i] = coupler.fluid_velocity(P.x[i]);
+            if (inlet_fluid_) {
+                // One collective lookup of the new grains' fluid velocity (on ranks every rank
+                // asks for the same points: those each rank added, in rank order).
+                std::vector<Vec3> mine(P.x.begin() + std::ptrdiff_t(before), P.x.end());
+                std::size_t first = 0;
+                const std::vector<Vec3> all = dem.exchange() ? every_ranks(mine, first) : mine;
+                const std::vector<Vec3> u = coupler.fluid_velocities(all);
+                for (std::size_t i = before; i < P.size(); ++i) P.v[i] = u[first + i - before];
+            }
             changed = true;
         }
     }

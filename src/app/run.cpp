@@ -116,7 +116,15 @@ int run_case(const config::Case& c, RunOptions opt, const CoupledHooks& hooks) {
     refuse_study_keys_outside_coupled(c);
     refuse_idle_thermal_keys(c);
     refuse_unsupported_precision(c);
-    if (mode == "dem") {
+    if (opt.divide_grains && parallel::size() < 2)
+        throw InputError(
+            "--grains divided divides the grains between MPI ranks: run under mpirun -np N with "
+            "N ≥ 2, or leave --grains out");
+    if (opt.divide_grains && mode == "fluid")
+        throw InputError(
+            "--grains divided: simulation.mode = \"fluid\" has no grains; leave "
+            "--grains out");
+    if (mode == "dem") {  // the dry DEM always divides its grains between the ranks
         opt.out_dir = prepare_out_dir(c, opt.out_dir);
         return run_dem_case(c, opt, hooks.dem_finished);
     }

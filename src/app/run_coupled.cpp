@@ -10,6 +10,8 @@
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <optional>
 
 #include "bridgelb/app/checkpointing.hpp"
@@ -22,6 +24,7 @@
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 
 namespace bridgelb::app {
 
@@ -62,6 +65,51 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
             c.fail("study.q_ratio_at",
                    fmt::format("holds {:g}; each V/V_f must be > 0 (e.g. [0.5, 1, 2])", v));
     return e;
+}
+
+// --grains divided: each rank keeps the grains whose centre lies in its block of the lattice,
+// and holds copies of the others' within the contact range and the coupling's reach
+// (parallel::DemExchange over the lattice's blocks); the DEM steps on the ranks as the dry
+// DEM's does, the coupler completes its per-grain sums between the ranks holding a grain.
+// What this first version does not divide yet is refused.
+std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
+                                                     const coupling::LatticeSetup& s,
+                                                     const units::Converter& conv,
+                                                     coupling::Coupler& coupler, dem::System& dem,
+                                                     const Checkpointing& ck, bool heat) {
+    const std::string mode = coupler.mode();
+    const parallel::Decomposition* dec = coupler.decomposition();
+    auto refuse = [](const std::string& what) {
+        throw InputError(
+            fmt::format("--grains divided: {}; leave --grains out (every rank then "
+                        "holds every grain)",
+                        what));
+    };
+    if (!(coupler.grain_reach() > 0) || !dec)
+        refuse(
+            fmt::format("simulation.mode = \"{}\" holds every grain on every rank (only the "
+                        "unresolved mode divides its grains so far)",
+                        mode));
+    if (heat) refuse("the mud's temperature (thermal.enabled = true) is not divided yet");
+    if (ck.periodic() || ck.restarting())
+        refuse(
+            "checkpoints are not written or read with divided grains yet (set "
+            "checkpoint.every_steps = 0 and run without --restart)");
+    for (int a = 0; a < 3; ++a)
+        if (p.wrap[a] || dec->periodic()[std::size_t(a)])
+            refuse(
+                fmt::format("the lattice is periodic along {} (the grains' blocks do not join "
+                            "across a periodic seam yet)",
+                            "xyz"[a]));
+    const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
+    auto ex = std::make_unique<parallel::DemExchange>(blocks, coupler.grain_reach());
+    const int me = parallel::rank();
+    const auto& P = dem.particles();
+    dem.keep_share([&](std::size_t i) { return blocks.owner(P.x[i]) == me; });
+    dem.set_exchange(ex.get());
+    ex->migrate(dem);
+    coupler.divide_grains(*ex);
+    return ex;
 }
 
 }  // namespace
@@ -136,6 +184,9 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
 
     CoupledState st;
     st.injectors = std::move(p.dem.injectors);
+    const bool divided = opt.divide_grains;
+    std::unique_ptr<parallel::DemExchange> grain_ranks;
+    if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, ck, bool(heat));
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -149,6 +200,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     std::vector<Vec3> fh, th;  // hydrodynamic loads of the last step, per grain
     CoupledOutput out(c, s, conv, p, opt, ck, st, dem, *coupler, fh, th);
     out.set_heat(heat.get());
+    out.set_divided(divided);
     // What ended the run: the key or event, and in words (the summary's "end").
     RunEnd end{end_time > 0 ? "simulation.end_time" : "simulation.steps",
                fmt::format("reached {}", end_time > 0 ? fmt::format("t = {:g} s", end_time)
@@ -251,14 +303,33 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             dem.advance(p.substeps, dt / p.substeps);
         }
         st.time = st.step * dt;
-        for (std::size_t i = 0; i < n; ++i) {
+        // Divided grains: the DEM's list builds moved grains between the ranks, and the loads
+        // moved with them (a grain's loads are what it carries into the DEM, fext and text).
+        if (divided)
+            fh.assign(P.fext.begin(), P.fext.end()), th.assign(P.text.begin(), P.text.end());
+        std::size_t bad = P.size();  // the first of this rank's grains that diverged
+        for (std::size_t i = 0; i < P.size() && bad == P.size(); ++i)
             // A grain crossing more than half a cell per fluid step outruns the immersed boundary.
-            if (!P.v[i].allFinite() || !P.x[i].allFinite() ||
-                P.v[i].norm() * dt > 0.5 * conv.dx()) {
+            if (!P.ghost[i] && (!P.v[i].allFinite() || !P.x[i].allFinite() ||
+                                P.v[i].norm() * dt > 0.5 * conv.dx()))
+                bad = i;
+        // Divided grains: every rank stops with the one that found it (the smallest id).
+        double bad_at =
+            bad < P.size() ? double(P.id[bad]) : std::numeric_limits<double>::infinity();
+        if (divided) bad_at = parallel::min(bad_at);
+        if (std::isfinite(bad_at)) {
+            const auto bad_id = std::int64_t(bad_at);
+            {
                 status = "diverged";
-                end = {"diverged", fmt::format("grain {} diverged at step {}", P.id[i], st.step)};
+                end = {"diverged", fmt::format("grain {} diverged at step {}", bad_id, st.step)};
                 out.monitor();
                 summary(status, Progress(false, steps, 1));
+                if (bad == P.size() || P.id[bad] != bad_id)  // another rank tells it
+                    throw RunError(fmt::format(
+                        "grain {} diverged at step {} (t = {:.6g} s) on another rank (its message "
+                        "above). Files written so far remain in {}",
+                        bad_id, st.step, st.time, opt.out_dir));
+                const std::size_t i = bad;
                 throw RunError(fmt::format(
                     "grain {} (d = {} mm) diverged at step {} (t = {:.6g} s): it moves at {:.3g} "
                     "m/s, more than half a cell "
@@ -277,8 +348,29 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
         // the order of the rest, so one pass over the ids before it finds each survivor's row.
         std::optional<coupling::ScopedTimer> exchanging(part(&coupling::StepTimings::exchange));
         ids_before.assign(P.id.begin(), P.id.end());
+        const auto left_before = st.left;
         bool changed = exchange.remove_leaving(dem);
-        if (P.size() < ids_before.size()) {
+        if (divided) {
+            // Each rank counted its own grains that left; the counts are the run's, on every
+            // rank. A grain gone (and its copies) changes the layout: the exchange lays it out
+            // anew.
+            std::vector<double> left(6);
+            for (int f = 0; f < 6; ++f) left[std::size_t(f)] = double(st.left[f] - left_before[f]);
+            const auto all = parallel::all_gather(left);
+            for (int f = 0; f < 6; ++f) {
+                long long sum = 0;
+                for (std::size_t r = 0; r < all.size() / 6; ++r)
+                    sum += (long long)all[6 * r + std::size_t(f)];
+                st.left[f] = left_before[f] + sum;
+            }
+            // New grains: every rank draws them alike and the rank holding a grain's centre
+            // adds it (dem/insertion.cpp), so whether anything changed is the same on every rank
+            // after the or-reduction.
+            changed = exchange.inject(dem, *coupler) || changed;
+            changed = grain_ranks->any(changed);
+            if (changed) grain_ranks->migrate(dem);
+            fh.assign(P.fext.begin(), P.fext.end()), th.assign(P.text.begin(), P.text.end());
+        } else if (P.size() < ids_before.size()) {
             std::size_t k = 0;
             for (std::size_t j = 0; j < P.size(); ++j) {
                 while (k < ids_before.size() && ids_before[k] != P.id[j]) ++k;
@@ -287,7 +379,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             }
             fh.resize(P.size()), th.resize(P.size());
         }
-        changed |= exchange.inject(dem, *coupler);
+        if (!divided) changed |= exchange.inject(dem, *coupler);
         if (changed) coupler->grains_changed(dem);
         if (changed && heat) heat->adopt_new_grains(dem);
         exchanging.reset();
@@ -317,12 +409,18 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
                 std::string near = "no grain nearby";
                 double best = 1e300;
                 for (std::size_t i = 0; i < P.size(); ++i) {
+                    if (P.ghost[i]) continue;
                     const double d = (P.x[i] - at).norm() - P.r[i];
                     if (d < best)
                         best = d,
                         near = fmt::format(
                             "nearest grain {} (d = {} mm) {} mm away, moving at {:.3g} m/s",
                             P.id[i], mm(2 * P.r[i]), mm(std::max(0.0, d)), P.v[i].norm());
+                }
+                if (divided) {  // the nearest of every rank's grains
+                    const double nearest = parallel::min(best);
+                    if (best > nearest) near = "the nearest grain on another rank";
+                    best = nearest;
                 }
                 const bool at_grain = best < 2 * conv.dx();
                 status = "diverged";
@@ -389,7 +487,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             for (double v : parallel::all_gather(double(sig))) sig = std::max(sig, int(v));
         if (sig) {
             // A stopped run keeps its results: the current frame and the summary, as at the end.
-            const std::string file = coupler->can_checkpoint() ? checkpoint() : "";
+            const std::string file = coupler->can_checkpoint() && !divided ? checkpoint() : "";
             out.write_all();
             end = {sig == SIGINT ? "SIGINT" : "SIGTERM", fmt::format("signal at step {}", st.step)};
             summary(sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM", progress);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <unordered_map>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/decomposed_fluid.hpp"
@@ -33,6 +34,7 @@ class UnresolvedCoupler final : public Coupler {
                          {parallel::size(), parallel::rank(), in.ranks_grid})),
           cpl_(opt_.coupling),
           walls_(in.walls) {
+        dem_ = &in.dem;
         // The case's fluid as every mode builds it (faces, Bouzidi walls, collision), with the
         // volume-averaged formulation of Guo & Zhao (2002) switched on.
         auto& fl = *fs_.fluid;
@@ -57,6 +59,30 @@ class UnresolvedCoupler final : public Coupler {
 
     std::string mode() const override { return "unresolved"; }
 
+    double grain_reach() const override {
+        // The kernel's cells lie within half its width of the grain's centre along each axis,
+        // so their centres within h√3 of it.
+        return 0.5 * opt_.coupling.kernel_width * std::sqrt(3.0) * conv_.dx();
+    }
+
+    void divide_grains(parallel::DemExchange& exchange) override {
+        // Per-grain sums complete between the ranks holding the grain (unresolved/coupling.hpp).
+        parallel::DemExchange* ex = &exchange;
+        const dem::System* dem = dem_;
+        place_.to_owners = [this, ex, dem](std::span<double> v, int stride) {
+            ScopedTimer t(&exchange_s_);
+            exchange_bytes_ += 8.0 * double(v.size());
+            ex->sum_to_owners(*dem, v, stride);
+        };
+        place_.to_ghosts = [this, ex, dem](std::span<double> v, int stride) {
+            ScopedTimer t(&exchange_s_);
+            exchange_bytes_ += 8.0 * double(v.size());
+            ex->copy_to_ghosts(*dem, v, stride);
+        };
+        cpl_.set_block(place_);
+        divided_ = true;
+    }
+
     void grains_changed(const dem::System& dem) override {
         have_prev_ = false;  // indices moved: no history for the contact-force estimate
         load_grains(dem);
@@ -67,7 +93,9 @@ class UnresolvedCoupler final : public Coupler {
             const double dx = conv_.dx(), rho_f = conv_.density();
             double excess = 0;
             for (std::size_t i = 0; i < P.size(); ++i)
-                excess += P.m[i] - rho_f * 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
+                if (!P.ghost[i])  // divided grains: each rank's own, summed over the ranks
+                    excess += P.m[i] - rho_f * 4.0 / 3.0 * M_PI * P.r[i] * P.r[i] * P.r[i];
+            if (divided_) excess = parallel::sum(excess);
             set_gradient(rho_f + excess / (double(fluid_cells()) * dx * dx * dx));
         }
     }
@@ -75,7 +103,16 @@ class UnresolvedCoupler final : public Coupler {
     void before_fluid(const dem::System& dem) override {
         load_grains(dem);
         vprev_ = dem.particles().v;
-        unresolved::GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_, gap_, {}};
+        prev_id_ = dem.particles().id;
+        // Divided grains: a copy keeps its owner's velocity and (after_fluid) load of this step,
+        // so that the rank a grain moves to at the next list build carries on its estimate of
+        // the other forces (load_grains) as its last owner would. (A copy's own velocity lags
+        // its owner's by the last half-kick of the DEM step.)
+        if (divided_) copy_to_ghosts(vprev_);
+        const std::span<const std::uint8_t> ghost =
+            divided_ ? std::span<const std::uint8_t>(dem.particles().ghost)
+                     : std::span<const std::uint8_t>();
+        unresolved::GrainsView gv{xl_, vl_, dl_, ml_, fixed_, other_, gap_, ghost};
         cpl_.before_fluid(*fs_.fluid, gv, gradp_, grav_);  // ρ_lat = 1: ρ_f ε g = ε g_lat
     }
 
@@ -97,6 +134,7 @@ class UnresolvedCoupler final : public Coupler {
             fprev_[i] = force[i];
             if (i < torque.size()) torque[i] = Vec3::Zero();  // drag laws give no torque
         }
+        if (divided_) copy_to_ghosts(fprev_);  // (the DEM does not integrate the copies)
         have_prev_ = vprev_.size() == n;
     }
 
@@ -304,7 +342,15 @@ class UnresolvedCoupler final : public Coupler {
             exchange_bytes_ += 8.0 * double(v.size());
             parallel::sum_disjoint(v);
         };
+        place_ = place;
         cpl_.set_block(std::move(place));
+    }
+
+    // Divided grains: each copy's vector becomes its owner's.
+    void copy_to_ghosts(std::vector<Vec3>& v) const {
+        std::vector<double> flat = flatten(v);
+        place_.to_ghosts(flat, 3);
+        v = unflatten(flat);
     }
 
     static std::vector<double> flatten(const std::vector<Vec3>& v) {
@@ -333,7 +379,18 @@ class UnresolvedCoupler final : public Coupler {
     void load_grains(const dem::System& dem) {
         const auto& p = dem.particles();
         const std::size_t n = p.size();
-        have_prev_ = have_prev_ && vprev_.size() == n && fprev_.size() == n;
+        const std::size_t m = divided_ ? prev_id_.size() : n;  // divided: the last step's grains
+        have_prev_ = have_prev_ && vprev_.size() == m && fprev_.size() == m;
+        // Divided grains move between ranks at the DEM's list builds: the last step's velocity
+        // and load follow a grain by its id (one that just arrived has none here).
+        std::vector<int> prev_at;
+        if (divided_ && have_prev_ && prev_id_ != p.id) {
+            std::unordered_map<std::int64_t, int> at;
+            for (std::size_t k = 0; k < prev_id_.size(); ++k) at.emplace(prev_id_[k], int(k));
+            prev_at.assign(n, -1);
+            for (std::size_t i = 0; i < n; ++i)
+                if (auto it = at.find(p.id[i]); it != at.end()) prev_at[i] = it->second;
+        }
         const double dx = conv_.dx(), mscale = 1.0 / (conv_.density() * dx * dx * dx);
         const double fscale = conv_.to_si_force(1.0);
         xl_.resize(n), vl_.resize(n), other_.resize(n), dl_.resize(n), ml_.resize(n),
@@ -347,8 +404,11 @@ class UnresolvedCoupler final : public Coupler {
             // had): the known forces of the implicit drag's velocity prediction, so a grain resting
             // on a wall is not predicted to fall
             other_[i] = ml_[i] * grav_;
-            if (have_prev_)
-                other_[i] = (p.m[i] * (p.v[i] - vprev_[i]) / conv_.dt() - fprev_[i]) / fscale;
+            const int k = prev_at.empty() ? int(i) : prev_at[i];
+            if (have_prev_ && k >= 0)
+                other_[i] = (p.m[i] * (p.v[i] - vprev_[std::size_t(k)]) / conv_.dt() -
+                             fprev_[std::size_t(k)]) /
+                            fscale;
             fixed_[i] = p.fixed[i];
         }
         // the wall correction's variable: the surface gap to the grains' walls, over d
@@ -361,6 +421,12 @@ class UnresolvedCoupler final : public Coupler {
 
     const units::Converter& conv_;
     Vec3 origin_;
+    // Grains divided between the ranks (divide_grains): the dem the loop passes, whose layout
+    // the exchange completes per-grain values over; the block's place with those hooks.
+    const dem::System* dem_ = nullptr;
+    bool divided_ = false;
+    unresolved::BlockPlace place_;
+    std::vector<std::int64_t> prev_id_;  // the grains of vprev_ / fprev_ (before_fluid's)
     unresolved::CaseOptions opt_;
     FluidSetup fs_;
     unresolved::Coupling cpl_;

@@ -179,6 +179,17 @@ std::vector<std::vector<std::byte>> gather_to_root(std::span<const std::byte> mi
     return {std::vector<std::byte>(mine.begin(), mine.end())};
 }
 
+void broadcast(std::span<double> values) {
+#if BRIDGELB_HAVE_MPI
+    if (g_mpi && size() > 1 && !values.empty()) {
+        if (values.size() > std::size_t(std::numeric_limits<int>::max()))
+            throw RunError("broadcast: more values than MPI's int count");
+        MPI_Bcast(values.data(), int(values.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    }
+#endif
+    (void)values;
+}
+
 namespace {
 // The one all-to-all of both element types: counts first (MPI_Alltoall), then the lists.
 // recv_sizes: what each rank sends here when the caller knows it (a repeated pattern); empty:

@@ -545,15 +545,39 @@ dem::SystemState gather_state(const dem::System& s) {
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s) {
     std::vector<std::byte> mine;
     Packer p{mine};
-    for (const auto& c : s.contacts())
-        p.put(c.j < 0 ? c.j : 0), p.put(c.xi), p.put(c.xj), p.put(c.fn), p.put(c.ft),
+    const auto& P = s.particles();
+    for (const auto& c : s.contacts()) {
+        // the grains by id (a pair's second grain may be a ghost here), a wall by −1 − index
+        p.put(P.id[std::size_t(c.i)]), p.put(c.j < 0 ? std::int64_t(c.j) : P.id[std::size_t(c.j)]);
+        p.put(std::uint8_t(c.j < 0)), p.put(c.xi), p.put(c.xj), p.put(c.fn), p.put(c.ft),
             p.put(std::uint8_t(c.cohesive));
+    }
+    const auto parts = gather_to_root(mine);
+    // The owned grains of every rank, in id order: gather_grains' order, which the contacts index.
+    std::vector<std::int64_t> ids;
+    {
+        std::vector<std::byte> own;
+        Packer q{own};
+        for (std::size_t i = 0; i < P.size(); ++i)
+            if (!P.ghost[i]) q.put(P.id[i]);
+        for (const auto& part : gather_to_root(own)) {
+            Unpacker u{part};
+            while (!u.done()) ids.push_back(u.get<std::int64_t>());
+        }
+        std::sort(ids.begin(), ids.end());
+    }
+    auto index_of = [&](std::int64_t id) {
+        const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+        return it != ids.end() && *it == id ? int(it - ids.begin()) : -1;
+    };
     std::vector<dem::ContactInfo> all;
-    for (const auto& part : gather_to_root(mine)) {
+    for (const auto& part : parts) {
         Unpacker u{part};
         while (!u.done()) {
             dem::ContactInfo c{};
-            c.i = 0, c.j = u.get<int>();
+            const auto a = u.get<std::int64_t>(), b = u.get<std::int64_t>();
+            const bool wall = u.get<std::uint8_t>() != 0;
+            c.i = index_of(a), c.j = wall ? int(b) : index_of(b);
             c.xi = u.vec(), c.xj = u.vec(), c.fn = u.get<double>(), c.ft = u.vec();
             c.cohesive = u.get<std::uint8_t>() != 0;
             all.push_back(c);

@@ -155,22 +155,20 @@ bridgelb_mpi_restart_test(dem_pour_inject ${MPI_DIR}/dem_pour_inject.toml 5000
   STAGES 1 2:2x1x1 4:2x2x1 1 LENGTH_KEY dem.end_time LENGTH_SUFFIX e-6 DIGEST grains_digest AGAIN 1
   SETS dem.output_interval=5e-3)
 
-# A rank grid the DEM box cannot hold is refused.
-set(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml)
-foreach(refusal
-    "dem_thin_blocks|8|--set,dem.inject.enabled=false,--set,checkpoint.every_steps=0,--ranks-grid,1x1x8|--ranks-grid 1x1x8: the DEM domain's 6 mm along z cut 8 times gives blocks 0.75 mm wide, less than the contact range")
-  string(REPLACE "|" ";" r "${refusal}")
-  list(GET r 0 what)
-  list(GET r 1 np)
-  list(GET r 2 args)
-  list(GET r 3 expect)
-  string(REPLACE "," ";" args "${args}")
+# A refusal on ranks: `bridgelb run CASE ARGS… --out …` under mpirun -np NP must fail with a
+# message matching EXPECT (ARGS a list).
+function(bridgelb_mpi_refusal what np case args expect)
   add_test(NAME mpi.refuses_${what}
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:bridgelb> run ${dem_box}
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:bridgelb> run ${case}
                    ${args} --out ${MPI_WORK}/refuses_${what} --quiet)
   set_tests_properties(mpi.refuses_${what} PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "${expect}"
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
-endforeach()
+endfunction()
+# A rank grid the DEM box cannot hold is refused.
+set(dem_box ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/dem_box.toml)
+bridgelb_mpi_refusal(dem_thin_blocks 8 ${dem_box}
+  "--set;dem.inject.enabled=false;--set;checkpoint.every_steps=0;--ranks-grid;1x1x8"
+  "--ranks-grid 1x1x8: the DEM domain's 6 mm along z cut 8 times gives blocks 0.75 mm wide, less than the contact range")
 
 # The unresolved coupled mode on several ranks (docs/validation.md, "MPI: the unresolved mode"):
 # the fluid is cut into blocks as in the fluid mode, every rank holds every grain, and the
@@ -276,3 +274,41 @@ foreach(np 2 4)
   set_tests_properties(mpi.unit_np${np} PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()
+
+# The unresolved mode with its grains divided between the ranks (`--grains divided`; docs/
+# validation.md, "MPI: divided grains"): each rank steps the grains of its block, holds copies
+# of the others' within the contact range and the kernel's reach, and completes each grain's
+# kernel sums with the ranks holding it. Against the one-rank run (tests/mpi/divided_ranks.cmake):
+# the settling box (4 grains crossing the cuts, 288 steps) to the CSV's 9 digits over the whole
+# run; the pour into a fracture (a pill of 150 grains and 160 injected by 0.1 s, Bouzidi walls,
+# grains lost through the fracture outlet, the loss monitor and the bridge detected across
+# ranks) within 1e-9 m up to 25 ms (measured 1e-10 m at 20–25 ms on 2 and 4 ranks, the CSV's
+# last digit), after which the dense pill's contacts amplify the DEM's other order of the force
+# sums (4.5e-7 m at 30 ms, 1.5e-5 m at 55 ms) and the injector's overlap tests may then place
+# other grains (on 2x2x1: 203 grains at 55 ms against 213); the bridge forms in every run.
+function(bridgelb_mpi_divided_test name case configs max_dx until)
+  cmake_parse_arguments(M "" "" "SETS;SUMMARY_KEYS" ${ARGN})
+  string(REPLACE ";" "," sets "${M_SETS}")
+  string(REPLACE ";" "," keys "${M_SUMMARY_KEYS}")
+  add_test(NAME mpi.divided_${name}
+           COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCASE=${case}
+                   -DNAME=${name} -DCONFIGS=${configs} -DMAX_DX=${max_dx} -DUNTIL=${until}
+                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys}
+                   -DWORKDIR=${MPI_WORK}/divided_${name}
+                   -P ${MPI_DIR}/divided_ranks.cmake)
+  set_tests_properties(mpi.divided_${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+bridgelb_mpi_divided_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 2,4,4:2x2x1 1e-12 1)
+bridgelb_mpi_divided_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4:2x2x1 1e-9 0.025
+  SETS output.grains_csv=true output.grains_csv_interval=0.005 SUMMARY_KEYS bridge)
+# What divided grains do not support yet is refused, naming the option.
+bridgelb_mpi_refusal(divided_one_rank 1 ${MPI_DIR}/unresolved_settling.toml "--grains;divided"
+  "--grains divided divides the grains between MPI ranks")
+bridgelb_mpi_refusal(divided_resolved 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml "--grains;divided"
+  "--grains divided: simulation.mode = \"resolved\" holds every grain on every rank")
+bridgelb_mpi_refusal(divided_thermal 2 ${MPI_DIR}/unresolved_pour.toml
+  "--grains;divided;--set;dem.inject.enabled=false;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
+  "--grains divided: the mud's temperature")
+bridgelb_mpi_refusal(divided_checkpoints 2 ${MPI_DIR}/unresolved_settling.toml
+  "--grains;divided;--set;checkpoint.every_steps=50" "--grains divided: checkpoints are not written")

@@ -61,10 +61,30 @@ class CoupledOutput {
     /// figures in the summary.
     void set_heat(const coupling::Heat* heat) { heat_ = heat; }
     long long lost() const { return p_.loss_face >= 0 ? st_.left[p_.loss_face] : 0; }
+    /// The grains are divided between the MPI ranks (`--grains divided`): each rank holds its
+    /// own and copies; the frames, the CSV and the study's snapshot gather them on rank 0, which
+    /// gives the snapshot's figures to the other ranks (every call below is collective then).
+    void set_divided(bool on) { divided_ = on; }
     double q_ratio() const { return last_ratio_; }
 
   private:
     const coupling::Heat* heat_ = nullptr;
+    bool divided_ = false;
+    long long present_ = 0;              // grains in the run (all ranks'), as of the last monitor()
+    long long regions_[2] = {0, 0};      // divided: rank 0's wellbore / fracture counts
+    long long first_bridge_grains_ = 0;  // divided: rank 0's first bridge's grains
+    /// The grains as one rank holds them all: this rank's (replicated), or every rank's own
+    /// gathered on rank 0 in id order with their contacts and loads (divided; collective, the
+    /// other ranks get none).
+    struct Grains {
+        dem::Particles gathered;
+        std::vector<dem::ContactInfo> contacts;
+        std::vector<Vec3> fh, th;
+    };
+    Grains gather() const;
+    const dem::Particles& particles_of(const Grains& g) const {
+        return divided_ ? g.gathered : dem_.particles();
+    }
     void region_counts(long long& wellbore, long long& fracture) const;
     std::string domain_region() const;  ///< without a fracture: the shape ("box", "pipe")
     std::string faces_left() const;     ///< "N left through F" for every open face

@@ -11,5 +11,6 @@ struct RunOptions {
     std::string restart;   ///< checkpoint to continue from (empty: fresh start)
     bool verbose = true;   ///< the start line (stderr) and the closing verdict (stdout)
     std::array<int, 3> ranks_grid{0, 0, 0};  ///< --ranks-grid (MPI); {0, 0, 0}: automatic
+    bool divide_grains = false;              ///< --grains divided (MPI, coupled runs)
 };
 }  // namespace bridgelb::app

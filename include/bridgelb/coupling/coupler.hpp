@@ -40,6 +40,7 @@
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/parallel/decomposition.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/units/converter.hpp"
 
 namespace bridgelb::coupling {
@@ -192,6 +193,16 @@ class Coupler {
     /// Where the coupler adds the seconds of its own parts (forcing, predictor, enclosed fluid,
     /// lubrication); null: not timed. Default: the coupler times nothing of its own.
     virtual void set_timings(StepTimings* t) { (void)t; }
+
+    // ---- grains divided between MPI ranks (`bridgelb run --grains divided`) ----------------
+    /// How far from a grain's centre its coupling reaches into the lattice (m): a rank whose
+    /// cells lie that close must hold the grain. 0: this kind cannot divide its grains (every
+    /// rank holds every grain). Default 0.
+    virtual double grain_reach() const { return 0.0; }
+    /// From now on `dem` holds this rank's grains and copies of the others' within the reach,
+    /// laid out by `exchange` (owned grains, then the copies; the DEM integrates only its own).
+    /// Only called on a decomposed coupler whose grain_reach() > 0.
+    virtual void divide_grains(parallel::DemExchange& exchange) { (void)exchange; }
 
     // ---- checkpoints (io/checkpoint.hpp, app/checkpointing.hpp) -----------------------------
     /// true when save_state/load_state hold everything the coupler carries from step to step;

@@ -54,6 +54,8 @@ std::uint64_t sum_wrapping(std::uint64_t v);
 /// Every rank's bytes gathered on rank 0, by rank (MPI_Gatherv); the other ranks get an empty
 /// list. RunError when a rank's share exceeds MPI's int count (2 GiB).
 std::vector<std::vector<std::byte>> gather_to_root(std::span<const std::byte> mine);
+/// Rank 0's values on every rank, in place (the same length on every rank).
+void broadcast(std::span<double> values);
 /// Counts and int32 lists exchanged between every pair (MPI_Alltoall(v)): send[r] goes to rank
 /// r; returns what each rank sent here, by rank.
 std::vector<std::vector<std::int32_t>> all_to_all(

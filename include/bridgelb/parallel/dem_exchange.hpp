@@ -127,8 +127,8 @@ dem::Particles gather_grains(const dem::System& s);
 /// writes, so that it restarts on any rank count; the other ranks get an empty state.
 /// Collective.
 dem::SystemState gather_state(const dem::System& s);
-/// Every rank's counted contacts (dem::System::contacts) on rank 0; i and j are not meaningful
-/// there (j < 0 still marks a wall, −1 − its index). Collective.
+/// Every rank's counted contacts (dem::System::contacts) on rank 0, i and j the grains' places
+/// in gather_grains' order (j < 0: a wall, −1 − its index). Collective.
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s);
 
 }  // namespace bridgelb::parallel

@@ -1,8 +1,6 @@
 #include "bridgelb/app/grain_exchange.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <vector>
 
 #include "bridgelb/parallel/comm.hpp"
@@ -63,29 +61,6 @@ bool GrainExchange::remove_leaving(dem::System& dem) {
     return removed > 0;
 }
 
-namespace {
-// Every rank's points in rank order, the same list on every rank; `first`: where this rank's
-// start in it. Collective.
-std::vector<Vec3> every_ranks(const std::vector<Vec3>& mine, std::size_t& first) {
-    const auto counts = parallel::all_gather(std::int64_t(mine.size()));
-    std::int64_t most = 0;
-    for (auto n : counts) most = std::max(most, n);
-    std::vector<double> flat(3 * std::size_t(most), 0.0);
-    for (std::size_t k = 0; k < mine.size(); ++k)
-        for (int a = 0; a < 3; ++a) flat[3 * k + std::size_t(a)] = mine[k][a];
-    const auto gathered = parallel::all_gather(flat);  // the same length on every rank
-    std::vector<Vec3> all;
-    for (std::size_t r = 0; r < counts.size(); ++r) {
-        if (int(r) == parallel::rank()) first = all.size();
-        for (std::int64_t k = 0; k < counts[r]; ++k) {
-            const std::size_t at = (r * std::size_t(most) + std::size_t(k)) * 3;
-            all.emplace_back(gathered[at], gathered[at + 1], gathered[at + 2]);
-        }
-    }
-    return all;
-}
-}  // namespace
-
 bool GrainExchange::inject(dem::System& dem, const coupling::Coupler& coupler) {
     auto& P = dem.particles();
     bool changed = false;
@@ -104,10 +79,20 @@ bool GrainExchange::inject(dem::System& dem, const coupling::Coupler& coupler) {
             if (inlet_fluid_) {
                 // One collective lookup of the new grains' fluid velocity (on ranks every rank
                 // asks for the same points: those each rank added, in rank order).
-                std::vector<Vec3> mine(P.x.begin() + std::ptrdiff_t(before), P.x.end());
-                std::size_t first = 0;
-                const std::vector<Vec3> all = dem.exchange() ? every_ranks(mine, first) : mine;
-                const std::vector<Vec3> u = coupler.fluid_velocities(all);
+                std::vector<Vec3> points(P.x.begin() + std::ptrdiff_t(before), P.x.end());
+                std::size_t first = 0;  // where this rank's points start among every rank's
+                if (dem::Exchange* ex = dem.exchange()) {
+                    std::vector<double> mine;
+                    for (const Vec3& x : points) mine.insert(mine.end(), {x.x(), x.y(), x.z()});
+                    const auto before_me = ex->gather_all(std::vector<double>{double(mine.size())});
+                    for (int r = 0; r < parallel::rank(); ++r)
+                        first += std::size_t(before_me[std::size_t(r)]) / 3;
+                    const auto all = ex->gather_all(mine);
+                    points.clear();
+                    for (std::size_t k = 0; k + 2 < all.size(); k += 3)
+                        points.emplace_back(all[k], all[k + 1], all[k + 2]);
+                }
+                const std::vector<Vec3> u = coupler.fluid_velocities(points);
                 for (std::size_t i = before; i < P.size(); ++i) P.v[i] = u[first + i - before];
             }
             changed = true;

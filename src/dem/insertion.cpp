@@ -325,36 +325,23 @@ std::size_t Injector::step(System& sys) {
     if (!ex) {
         draw([&](std::size_t, const Vec3& x, double r) { return hits_near(x, r); }, placed);
     } else {
-        // Several ranks: every rank draws the same tries; whether a try overlaps a grain already
-        // there is asked of all ranks at once (each tests its own grains; one or-reduction of a
-        // flag per try), and the draws are repeated from the step's start with the verdicts
-        // known so far until no try's verdict is missing: the first try another rank's grain
-        // blocks changes the draws after it, so each round settles at least one more try.
-        const auto rng0 = rng_;
-        const auto split0 = split_;
-        const double debt0 = debt_, pending_d0 = pending_d_;
-        const int pending_s0 = pending_s_;
-        std::vector<std::uint8_t> verdict;  // per try: 0 clear, 1 blocked (known so far)
-        for (;;) {
-            std::vector<std::pair<Vec3, double>> asked;  // tries past the known verdicts
-            placed.clear();
-            draw(
-                [&](std::size_t k, const Vec3& x, double r) {
-                    if (k < verdict.size()) return verdict[k] != 0;
-                    asked.emplace_back(x, r);
-                    return false;
-                },
-                placed);
-            std::vector<std::uint8_t> flags(asked.size());
-            for (std::size_t k = 0; k < asked.size(); ++k)
-                flags[k] = hits_near(asked[k].first, asked[k].second) ? 1 : 0;
-            ex->any_each(flags);  // every rank drew the same tries: the same length
-            const auto first = std::find(flags.begin(), flags.end(), std::uint8_t(1));
-            if (first == flags.end()) break;  // every try's verdict was as assumed
-            verdict.insert(verdict.end(), flags.begin(), first + 1);
-            rng_ = rng0, split_ = split0, debt_ = debt0, pending_d_ = pending_d0,
-            pending_s_ = pending_s0;
-        }
+        // Several ranks: every rank's grains near the inlet (each rank's own: ghosts are their
+        // owners'), gathered on every rank in rank order (one collective a call), so that every
+        // rank tests each try against all of them as one rank does and draws one rank's grains.
+        std::vector<double> mine;
+        mine.reserve(4 * near.size());
+        for (int q : near)
+            mine.insert(mine.end(), {P.x[std::size_t(q)].x(), P.x[std::size_t(q)].y(),
+                                     P.x[std::size_t(q)].z(), P.r[std::size_t(q)]});
+        const std::vector<double> all = ex->gather_all(mine);
+        auto hits_any = [&](const Vec3& x, double r) {
+            for (std::size_t k = 0; k + 3 < all.size(); k += 4) {
+                const double c = r + all[k + 3];
+                if ((Vec3(all[k], all[k + 1], all[k + 2]) - x).squaredNorm() < c * c) return true;
+            }
+            return false;
+        };
+        draw([&](std::size_t, const Vec3& x, double r) { return hits_any(x, r); }, placed);
     }
     // The grains in the order drawn (the ids one rank gives them); on several ranks the rank
     // whose block holds a grain's centre adds it.

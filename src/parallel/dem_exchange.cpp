@@ -238,8 +238,20 @@ void DemExchange::max(std::span<double> values) {
             values[k] = std::max(values[k], all[r * values.size() + k]);
 }
 
-void DemExchange::any_each(std::span<std::uint8_t> flags) {
-    or_each(flags);
+std::vector<double> DemExchange::gather_all(std::span<const double> local) {
+    // Counts first, then every rank's values padded to the longest (all_gather takes equal
+    // lengths).
+    const auto counts = all_gather(std::int64_t(local.size()));
+    std::int64_t most = 0;
+    for (auto n : counts) most = std::max(most, n);
+    std::vector<double> mine(std::size_t(most), 0.0);
+    std::copy(local.begin(), local.end(), mine.begin());
+    const auto padded = all_gather(mine);
+    std::vector<double> out;
+    for (std::size_t r = 0; r < counts.size(); ++r)
+        out.insert(out.end(), padded.begin() + std::ptrdiff_t(r * std::size_t(most)),
+                   padded.begin() + std::ptrdiff_t(r * std::size_t(most) + std::size_t(counts[r])));
+    return out;
 }
 
 void DemExchange::migrate(dem::System& s) {

@@ -116,8 +116,9 @@ class Exchange {
     virtual double min(double local) = 0;  ///< minimum over the ranks
     /// Element-wise maximum over the ranks, in place (one collective for several values).
     virtual void max(std::span<double> values) = 0;
-    /// Element-wise logical or over the ranks, in place (flags 0/1; one collective).
-    virtual void any_each(std::span<std::uint8_t> flags) = 0;
+    /// Every rank's values, concatenated in rank order, on every rank (one collective; the
+    /// ranks may give different counts).
+    virtual std::vector<double> gather_all(std::span<const double> local) = 0;
     /// This rank's block holds x (a new grain there is this rank's).
     virtual bool owns(const Vec3& x) const = 0;
     /// Before a list build: grains to the ranks holding their centres (their history with

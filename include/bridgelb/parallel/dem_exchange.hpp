@@ -88,7 +88,7 @@ class DemExchange final : public dem::Exchange {
     bool any(bool local) override;
     double min(double local) override;
     void max(std::span<double> values) override;
-    void any_each(std::span<std::uint8_t> flags) override;
+    std::vector<double> gather_all(std::span<const double> local) override;
     bool owns(const Vec3& x) const override { return blocks_.owner(x) == rank_; }
     void migrate(dem::System& s) override;
     void refresh(dem::System& s) override;

@@ -404,7 +404,16 @@ nlohmann::json CoupledOutput::summary(const std::string& status, const RunEnd& e
     }
     // parallel/digest.hpp: x, v, ω of every grain, equal across rank counts when they are
     j["grains_digest"] = fmt::format("{:016x}", digest);
-    if (divided_) j["grains_on_ranks"] = "divided";
+    if (divided_) {
+        // Each rank's own grains and the copies it holds: the balance the blocks give (they
+        // are balanced by fluid cells, not by grains).
+        j["grains_on_ranks"] = "divided";
+        const auto own = parallel::all_gather(std::int64_t(dem.owned_count()));
+        const auto held = parallel::all_gather(std::int64_t(dem.particles().size()));
+        std::vector<std::int64_t> copies(own.size());
+        for (std::size_t r = 0; r < own.size(); ++r) copies[r] = held[r] - own[r];
+        j["grains_per_rank"] = {{"own", own}, {"copies", copies}};
+    }
     coupler_.summarise(j);
     if (heat_) {
         j["thermal"] = heat_->summary();

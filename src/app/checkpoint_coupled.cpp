@@ -11,6 +11,7 @@
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/parallel/gather.hpp"
 #include "bridgelb/study/monitors.hpp"
 
@@ -91,10 +92,14 @@ void from_json(const nlohmann::json& j, CoupledState& st) {
 
 std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
                                      const dem::System& dem, const coupling::Coupler& coupler,
-                                     const ResumablePvd& pvd, const coupling::Heat* heat) {
-    // On MPI ranks every rank holds the same grains, loop state and monitors; the coupler's
-    // lattice is gathered on rank 0 (collective), which writes the file one rank writes.
+                                     const ResumablePvd& pvd, const coupling::Heat* heat,
+                                     bool divided_grains) {
+    // On MPI ranks every rank holds the same loop state and monitors, and the same grains
+    // unless they are divided (then gathered here); the coupler's lattice and its grains'
+    // memory are gathered on rank 0 (collective), which writes the file one rank writes.
     const bool root = parallel::rank() == 0;
+    dem::SystemState grains;
+    if (divided_grains) grains = parallel::gather_state(dem);
     auto coupler_state = coupler.state_for_checkpoint();
     // The temperature's blocks likewise (a decomposed lattice's heat saves the gathered cells).
     const parallel::Decomposition* dec = coupler.decomposition();
@@ -117,7 +122,7 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
         save_injectors(st.injectors, d, d.monitors_json);
         path = ck.write(d, [&](io::CheckpointWriter& w) {
             auto g = w.part("dem");
-            io::save_dem(g, dem.export_state());
+            io::save_dem(g, divided_grains ? grains : dem.export_state());
             auto cg = w.part("coupling");
             coupler_state(cg);
             if (heat) {

@@ -71,12 +71,13 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
 // and holds copies of the others' within the contact range and the coupling's reach
 // (parallel::DemExchange over the lattice's blocks); the DEM steps on the ranks as the dry
 // DEM's does, the coupler completes its per-grain sums between the ranks holding a grain.
-// What this first version does not divide yet is refused.
+// A restart divides the checkpoint's grains (every rank reads them all) the same way. What
+// this version does not divide yet is refused.
 std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
                                                      const coupling::LatticeSetup& s,
                                                      const units::Converter& conv,
                                                      coupling::Coupler& coupler, dem::System& dem,
-                                                     const Checkpointing& ck, bool heat) {
+                                                     bool heat) {
     const std::string mode = coupler.mode();
     const parallel::Decomposition* dec = coupler.decomposition();
     auto refuse = [](const std::string& what) {
@@ -91,10 +92,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
                         "unresolved mode divides its grains so far)",
                         mode));
     if (heat) refuse("the mud's temperature (thermal.enabled = true) is not divided yet");
-    if (ck.periodic() || ck.restarting())
-        refuse(
-            "checkpoints are not written or read with divided grains yet (set "
-            "checkpoint.every_steps = 0 and run without --restart)");
     for (int a = 0; a < 3; ++a)
         if (p.wrap[a] || dec->periodic()[std::size_t(a)])
             refuse(
@@ -186,7 +183,9 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     st.injectors = std::move(p.dem.injectors);
     const bool divided = opt.divide_grains;
     std::unique_ptr<parallel::DemExchange> grain_ranks;
-    if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, ck, bool(heat));
+    // (A restart divides the grains once it has read them.)
+    if (divided && !ck.restarting())
+        grain_ranks = divide_grains(p, s, conv, *coupler, dem, bool(heat));
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -221,6 +220,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
+        if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, bool(heat));
     } else {
         if (hooks.place_grains) hooks.place_grains(dem);
         coupler->grains_changed(dem);
@@ -230,7 +230,9 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
         out.monitor();
         if (hooks.started) hooks.started(CoupledStep{st.step, st.time, dem, *coupler, fh, th, st});
     }
-    auto checkpoint = [&] { return write_coupled_checkpoint(ck, st, dem, *coupler, out.pvd(), heat.get()); };
+    auto checkpoint = [&] {
+        return write_coupled_checkpoint(ck, st, dem, *coupler, out.pvd(), heat.get(), divided);
+    };
     long long last_checkpoint = -1;
 
     // The forcing's stability bound at the last step, named by the grain nearest its body.
@@ -487,7 +489,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             for (double v : parallel::all_gather(double(sig))) sig = std::max(sig, int(v));
         if (sig) {
             // A stopped run keeps its results: the current frame and the summary, as at the end.
-            const std::string file = coupler->can_checkpoint() && !divided ? checkpoint() : "";
+            const std::string file = coupler->can_checkpoint() ? checkpoint() : "";
             out.write_all();
             end = {sig == SIGINT ? "SIGINT" : "SIGTERM", fmt::format("signal at step {}", st.step)};
             summary(sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM", progress);

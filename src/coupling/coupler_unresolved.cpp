@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -244,11 +245,12 @@ class UnresolvedCoupler final : public Coupler {
     bool can_checkpoint() const override { return true; }
 
     void save_state(io::h5::Location& g) const override {
-        write_state(g, io::fluid_cells(*fs_.fluid), clamped_total_);
+        write_state(g, io::fluid_cells(*fs_.fluid), clamped_total_, {vprev_, fprev_, have_prev_});
     }
 
     // On ranks: the lattice's blocks gathered on rank 0 and the clamp counts summed, so the
-    // file is the one a single rank writes (the grains' memory below is every rank's alike).
+    // file is the one a single rank writes. The grains' memory is every rank's alike, or with
+    // divided grains each owner's, gathered in id order (the order of the gathered grains).
     std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
         if (!decomposed()) return Coupler::state_for_checkpoint();
         auto cells = std::make_shared<io::FluidCells<double>>(
@@ -256,7 +258,11 @@ class UnresolvedCoupler final : public Coupler {
         const std::array<long long, 2> clamped{
             (long long)parallel::sum(std::int64_t(clamped_total_[0])),
             (long long)parallel::sum(std::int64_t(clamped_total_[1]))};
-        return [this, cells, clamped](io::h5::Location& g) { write_state(g, *cells, clamped); };
+        auto memory = std::make_shared<GrainMemory>(
+            divided_ ? gathered_memory() : GrainMemory{vprev_, fprev_, have_prev_});
+        return [this, cells, clamped, memory](io::h5::Location& g) {
+            write_state(g, *cells, clamped, *memory);
+        };
     }
 
     void load_state(const io::h5::Location& g) override {
@@ -280,6 +286,9 @@ class UnresolvedCoupler final : public Coupler {
         if (have_prev_)
             expect("grain velocities", v.size(), n), expect("grain forces", fp.size(), n);
         vprev_ = std::move(v), fprev_ = std::move(fp);
+        // The memory's grains, should they be divided between the ranks next (load_grains
+        // then finds each grain's by its id).
+        prev_id_ = dem_->particles().id;
         mass0_ = g.read<double>("mass0").at(0);
         const auto cl = g.read<std::int64_t>("viscosity_clamped_cells");
         expect("clamp counters", cl.size(), 2);
@@ -291,13 +300,60 @@ class UnresolvedCoupler final : public Coupler {
   private:
     bool decomposed() const { return coupling::decomposed(fs_); }
 
+    // The contact-force estimate's memory (load_grains): each grain's velocity and load of the
+    // last step, in the order of the grains the file holds.
+    struct GrainMemory {
+        std::vector<Vec3> v, f;
+        bool valid = false;
+    };
+
+    // Divided grains (collective): the owners' memory of their grains, on rank 0 in id order.
+    // A grain's copies hold its owner's (before_fluid, after_fluid), so the rank a grain moved
+    // to since before_fluid has it; the memory is invalid when any owner lacks a grain's.
+    GrainMemory gathered_memory() const {
+        const auto& P = dem_->particles();
+        std::unordered_map<std::int64_t, std::size_t> at;
+        bool valid =
+            have_prev_ && vprev_.size() == prev_id_.size() && fprev_.size() == prev_id_.size();
+        if (valid)
+            for (std::size_t k = 0; k < prev_id_.size(); ++k) at.emplace(prev_id_[k], k);
+        std::vector<double> mine;  // id, v, F per owned grain
+        for (std::size_t i = 0; i < P.size() && valid; ++i) {
+            if (P.ghost[i]) continue;
+            const auto it = at.find(P.id[i]);
+            if (it == at.end()) {
+                valid = false;
+                break;
+            }
+            mine.push_back(double(P.id[i]));
+            for (int a = 0; a < 3; ++a) mine.push_back(vprev_[it->second][a]);
+            for (int a = 0; a < 3; ++a) mine.push_back(fprev_[it->second][a]);
+        }
+        valid = parallel::min(valid ? 1.0 : 0.0) > 0;
+        const auto parts = parallel::gather_to_root(std::as_bytes(std::span<const double>(mine)));
+        GrainMemory m;
+        if (parts.empty() || !valid) return m;
+        std::vector<std::array<double, 7>> rows;
+        for (const auto& part : parts) {
+            const auto* d = reinterpret_cast<const double*>(part.data());
+            for (std::size_t k = 0; k + 7 <= part.size() / sizeof(double); k += 7)
+                rows.push_back({d[k], d[k + 1], d[k + 2], d[k + 3], d[k + 4], d[k + 5], d[k + 6]});
+        }
+        std::sort(rows.begin(), rows.end(),
+                  [](const auto& a, const auto& b) { return a[0] < b[0]; });
+        for (const auto& r : rows)
+            m.v.emplace_back(r[1], r[2], r[3]), m.f.emplace_back(r[4], r[5], r[6]);
+        m.valid = true;
+        return m;
+    }
+
     void write_state(io::h5::Location& g, const io::FluidCells<double>& cells,
-                     const std::array<long long, 2>& clamped) const {
+                     const std::array<long long, 2>& clamped, const GrainMemory& memory) const {
         auto f = g.create_group("fluid");
         io::save_fluid_cells(f, cells);
-        g.write("velocity_last_step", std::span<const double>(flatten(vprev_)));
-        g.write("force_last_step", std::span<const double>(flatten(fprev_)));
-        const std::uint8_t hp = have_prev_;
+        g.write("velocity_last_step", std::span<const double>(flatten(memory.v)));
+        g.write("force_last_step", std::span<const double>(flatten(memory.f)));
+        const std::uint8_t hp = memory.valid;
         g.write("have_last_step", std::span<const std::uint8_t>(&hp, 1));
         g.write("mass0", std::span<const double>(&mass0_, 1));
         const std::int64_t cl[2] = {clamped[0], clamped[1]};

@@ -590,8 +590,7 @@ void System::rebuild() {
     }
     // History transfer by particle ids: the touching contacts of the old lists, then the
     // carried ones (carry_history); the first of a key wins.
-    std::vector<ContactHistory> hist = contact_history();
-    hist.insert(hist.end(), I.carried.begin(), I.carried.end());
+    std::vector<ContactHistory> hist = springs();
     I.carried.clear();
     using PairKey = std::pair<std::int64_t, std::int64_t>;
     std::vector<std::pair<PairKey, int>> old;
@@ -963,6 +962,12 @@ std::vector<ContactHistory> System::contact_history() const {
     return h;
 }
 
+std::vector<ContactHistory> System::springs() const {
+    std::vector<ContactHistory> h = contact_history();
+    h.insert(h.end(), impl_->carried.begin(), impl_->carried.end());
+    return h;
+}
+
 void System::carry_history(std::vector<ContactHistory> h) {
     auto& c = impl_->carried;
     if (c.empty())
@@ -1092,8 +1097,7 @@ SystemState System::export_state() const {
         // a migration's state before its first build): the springs that build will take over,
         // as it gathers them (the touching contacts of the old lists, then the carried ones),
         // as the touching contacts import_state reads them back from.
-        std::vector<ContactHistory> hist = contact_history();
-        hist.insert(hist.end(), I.carried.begin(), I.carried.end());
+        const std::vector<ContactHistory> hist = springs();
         std::unordered_map<std::int64_t, std::int64_t> at;
         for (std::size_t i = 0; i < p_.size(); ++i) at[p_.id[i]] = std::int64_t(i);
         for (const auto& h : hist) {

@@ -478,7 +478,9 @@ dem::SystemState gather_state(const dem::System& s) {
         for (const auto* a : {&local.contact_force, &local.contact_torque})
             for (int k = 0; k < 3; ++k) g.put(forces ? (*a)[3 * i + std::size_t(k)] : 0.0);
     }
-    for (const auto& c : s.contact_history()) put_history(h, c);
+    // (springs: a checkpoint right after a migration, before the next list build, holds the
+    // migrated contacts' springs among the carried ones)
+    for (const auto& c : s.springs()) put_history(h, c);
     const auto grain_parts = gather_to_root(grains);
     const auto spring_parts = gather_to_root(springs);
     dem::SystemState st;

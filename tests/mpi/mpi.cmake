@@ -310,5 +310,33 @@ bridgelb_mpi_refusal(divided_resolved 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.tom
 bridgelb_mpi_refusal(divided_thermal 2 ${MPI_DIR}/unresolved_pour.toml
   "--grains;divided;--set;dem.inject.enabled=false;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
   "--grains divided: the mud's temperature")
-bridgelb_mpi_refusal(divided_checkpoints 2 ${MPI_DIR}/unresolved_settling.toml
-  "--grains;divided;--set;checkpoint.every_steps=50" "--grains divided: checkpoints are not written")
+# Restart with divided grains (tests/mpi/divided_restart.cmake): a checkpoint holds the owners'
+# grains gathered in id order with their springs and the coupler's memory of each (the file one
+# rank writes), and a restart on any rank count divides them anew. The settling box along
+# 2 → 4 (2x2x1) → 1 ranks, 96 steps a stage, against one straight rank to the CSV's 9 digits
+# (measured: equal); the pour (injection, outlets, the loss monitor, the bridge at 48 ms) along
+# 2 → 4 (2x2x1) → 1 → 2, 80 steps (12.5 ms) a stage, within 1e-9 m of one rank up to 25 ms as
+# mpi.divided_unresolved_pour, the bridge formed; its 2-rank stage twice bitwise the same
+# checkpoint.
+function(bridgelb_mpi_divided_restart_test name case stages every max_dx until)
+  cmake_parse_arguments(M "" "AGAIN" "SETS;SUMMARY_KEYS" ${ARGN})
+  string(REPLACE ";" "," sets "${M_SETS}")
+  string(REPLACE ";" "," keys "${M_SUMMARY_KEYS}")
+  set(again)
+  if(DEFINED M_AGAIN)
+    set(again -DAGAIN=${M_AGAIN})
+  endif()
+  add_test(NAME mpi.divided_restart_${name}
+           COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCASE=${case}
+                   -DNAME=${name} -DSTAGES=${stages} -DEVERY=${every} -DMAX_DX=${max_dx} -DUNTIL=${until}
+                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys} ${again}
+                   -DWORKDIR=${MPI_WORK}/divided_restart_${name}
+                   -P ${MPI_DIR}/divided_restart.cmake)
+  set_tests_properties(mpi.divided_restart_${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+bridgelb_mpi_divided_restart_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml
+  2,4:2x2x1,1 96 1e-12 1)
+bridgelb_mpi_divided_restart_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml
+  2,4:2x2x1,1,2 80 1e-9 0.025 AGAIN 0
+  SETS output.grains_csv_interval=0.005 SUMMARY_KEYS bridge)

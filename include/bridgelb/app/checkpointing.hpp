@@ -114,10 +114,13 @@ void restore_injectors(std::vector<dem::Injector>& inj, const io::DriverState& d
 struct CoupledState;
 /// The coupled driver's checkpoint: /driver (CoupledState as JSON, the injector, the .pvd
 /// entries), /dem (the grains), /coupling (the coupler's fluid and memory), /thermal (the
-/// mud's temperature lattice, when the case has one).
+/// mud's temperature lattice, when the case has one). divided_grains (`--grains divided`):
+/// each rank holds its own grains, gathered on rank 0 in id order with their springs (the file
+/// a single rank writes, so the run restarts on any rank count, divided or not). Collective.
 std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
                                      const dem::System& dem, const coupling::Coupler& coupler,
-                                     const ResumablePvd& pvd, const coupling::Heat* heat = nullptr);
+                                     const ResumablePvd& pvd, const coupling::Heat* heat = nullptr,
+                                     bool divided_grains = false);
 /// Restart of a coupled run: grains, coupler state, temperature and CoupledState from
 /// ck.restart(); returns the stored .pvd entries (JSON) for ResumablePvd.
 void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Coupler& coupler,

@@ -215,6 +215,10 @@ public:
     void skip_id() { ++next_id_; }
     /// Every touching contact of an owned grain, keyed by ids (walls: owned grains only).
     std::vector<ContactHistory> contact_history() const;
+    /// Every spring the next list build takes over: contact_history() and then the carried ones
+    /// (a migration's or a share's, until that build); the first of a key wins. A checkpoint
+    /// between a migration and the next build keeps the springs of the migrated contacts.
+    std::vector<ContactHistory> springs() const;
     /// Springs the next list build takes for the contacts it finds (by ids), besides its own
     /// touching ones (which come first when both have a contact); added to those carried so far.
     void carry_history(std::vector<ContactHistory> h);

@@ -106,7 +106,7 @@ CoupledOutput::CoupledOutput(const config::Case& c, const coupling::LatticeSetup
         if (ck.restarting()) keep_csv_rows_upto(grains_path, ck.restart_driver().time_s, 1e-8, 1);
         grains_csv_.open(grains_path, ck.restarting() ? std::ios::app : std::ios::trunc);
         if (!grains_csv_) throw RunError("cannot write " + grains_path);
-        if (!ck.restarting()) grains_csv_ << "id,t_s,fx_N,fy_N,fz_N,x_m,y_m,z_m,d_m\n";
+        grains_header_due_ = !ck.restarting();
     }
 }
 
@@ -313,11 +313,17 @@ void CoupledOutput::write_grains_csv() {
     const std::size_t n = P.size();
     fh_.resize(n, Vec3::Zero());
     const std::vector<Vec3>& fh = divided_ ? g.fh : fh_;
-    // Per-grain hydrodynamic forces by stable id, for tools/compare_modes.py.
-    for (std::size_t i = 0; i < n; ++i)
-        grains_csv_ << fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+    // Per-grain hydrodynamic forces by stable id, for tools/compare_modes.py; with the mud's
+    // temperature ([thermal]) each grain's too.
+    if (grains_header_due_)
+        grains_csv_ << "id,t_s,fx_N,fy_N,fz_N,x_m,y_m,z_m,d_m" << (heat_ ? ",T_K" : "") << "\n";
+    grains_header_due_ = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        grains_csv_ << fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}",
                                    P.id[i], st_.time, fh[i].x(), fh[i].y(), fh[i].z(), P.x[i].x(),
                                    P.x[i].y(), P.x[i].z(), 2 * P.r[i]);
+        grains_csv_ << (heat_ ? fmt::format(",{:.12g}\n", P.temperature[i]) : "\n");
+    }
     grains_csv_.flush();
 }
 

@@ -77,7 +77,7 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
                                                      const coupling::LatticeSetup& s,
                                                      const units::Converter& conv,
                                                      coupling::Coupler& coupler, dem::System& dem,
-                                                     bool heat) {
+                                                     coupling::Heat* heat) {
     const std::string mode = coupler.mode();
     const parallel::Decomposition* dec = coupler.decomposition();
     auto refuse = [](const std::string& what) {
@@ -91,7 +91,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
             fmt::format("simulation.mode = \"{}\" holds every grain on every rank (only the "
                         "unresolved mode divides its grains so far)",
                         mode));
-    if (heat) refuse("the mud's temperature (thermal.enabled = true) is not divided yet");
     for (int a = 0; a < 3; ++a)
         if (p.wrap[a] || dec->periodic()[std::size_t(a)])
             refuse(
@@ -99,13 +98,18 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
                             "across a periodic seam yet)",
                             "xyz"[a]));
     const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
-    auto ex = std::make_unique<parallel::DemExchange>(blocks, coupler.grain_reach());
+    // The mud's temperature heats a grain from the 8 cells around its centre: every rank holding
+    // one of them holds the grain (they lie within √3 dx of it).
+    const double reach =
+        heat ? std::max(coupler.grain_reach(), 2 * conv.dx()) : coupler.grain_reach();
+    auto ex = std::make_unique<parallel::DemExchange>(blocks, reach);
     const int me = parallel::rank();
     const auto& P = dem.particles();
     dem.keep_share([&](std::size_t i) { return blocks.owner(P.x[i]) == me; });
     dem.set_exchange(ex.get());
     ex->migrate(dem);
     coupler.divide_grains(*ex);
+    if (heat) heat->divide_grains(*ex);
     return ex;
 }
 
@@ -185,7 +189,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     std::unique_ptr<parallel::DemExchange> grain_ranks;
     // (A restart divides the grains once it has read them.)
     if (divided && !ck.restarting())
-        grain_ranks = divide_grains(p, s, conv, *coupler, dem, bool(heat));
+        grain_ranks = divide_grains(p, s, conv, *coupler, dem, heat.get());
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -220,7 +224,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
-        if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, bool(heat));
+        if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, heat.get());
     } else {
         if (hooks.place_grains) hooks.place_grains(dem);
         coupler->grains_changed(dem);
@@ -274,9 +278,13 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             // The mud's temperature after this step's flow, then the grains' from it; the DEM
             // step below activates those that reached their activation temperature.
             heat->step(coupler->fluid());
-            heat->heat_grains(
-                dem, coupler->fluid(), dt, coupler->resolves_grains(),
-                [&](std::span<const Vec3> x) { return coupler->fluid_velocities(x); });
+            heat->heat_grains(dem, coupler->fluid(), dt, coupler->resolves_grains(),
+                              [&](std::span<const Vec3> x) {
+                                  // divided grains: this rank's share, completed on the grains'
+                                  // owners
+                                  return divided ? coupler->fluid_velocities_here(x)
+                                                 : coupler->fluid_velocities(x);
+                              });
         }
         auto& P = dem.particles();
         const std::size_t n = P.size();

@@ -33,6 +33,14 @@ const Kind& find(const std::string& mode) {
 
 }  // namespace
 
+std::vector<Vec3> Coupler::fluid_velocities_here(std::span<const Vec3> x) const {
+    (void)x;
+    throw RunError(fmt::format(
+        "simulation.mode = \"{}\" gives no rank's share of the fluid velocity (its grains are "
+        "not divided between the ranks)",
+        mode()));
+}
+
 bool register_coupler(const std::string& mode, CouplerFactory make, CouplerCheck check) {
     registry()[mode] = Kind{make, check};
     return true;

@@ -158,14 +158,24 @@ class UnresolvedCoupler final : public Coupler {
     }
 
     std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
+        return velocities(x, true);
+    }
+    std::vector<Vec3> fluid_velocities_here(std::span<const Vec3> x) const override {
+        return velocities(x, false);
+    }
+    std::vector<Vec3> velocities(std::span<const Vec3> x, bool exchange) const {
         const auto& fl = *fs_.fluid;
-        return velocities_at(fs_, origin_, conv_.dx(), x, [&](const std::array<int, 3>& c) {
-            const auto l = fl.grid().linear(c[0], c[1], c[2]);
-            const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
-            const auto U = fl.porous_velocity();
-            return Vec3(conv_.to_si_velocity(U[3 * l] / e), conv_.to_si_velocity(U[3 * l + 1] / e),
-                        conv_.to_si_velocity(U[3 * l + 2] / e));
-        });
+        return velocities_at(
+            fs_, origin_, conv_.dx(), x,
+            [&](const std::array<int, 3>& c) {
+                const auto l = fl.grid().linear(c[0], c[1], c[2]);
+                const double e = fl.void_fraction()[l];  // interstitial velocity u = U/ε
+                const auto U = fl.porous_velocity();
+                return Vec3(conv_.to_si_velocity(U[3 * l] / e),
+                            conv_.to_si_velocity(U[3 * l + 1] / e),
+                            conv_.to_si_velocity(U[3 * l + 2] / e));
+            },
+            exchange);
     }
 
     Vec3 fluid_momentum() const override {

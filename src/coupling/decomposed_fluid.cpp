@@ -82,7 +82,8 @@ std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3
 
 std::vector<Vec3> velocities_at(const FluidSetup& fs, const Vec3& origin, double dx,
                                 std::span<const Vec3> points,
-                                const std::function<Vec3(const std::array<int, 3>&)>& velocity_of) {
+                                const std::function<Vec3(const std::array<int, 3>&)>& velocity_of,
+                                bool exchange) {
     std::vector<double> u(3 * points.size(), 0.0);
     for (std::size_t k = 0; k < points.size(); ++k) {
         const auto c = fluid_cell_at(fs, origin, dx, points[k]);
@@ -90,7 +91,7 @@ std::vector<Vec3> velocities_at(const FluidSetup& fs, const Vec3& origin, double
         const Vec3 v = velocity_of(*c);
         for (int a = 0; a < 3; ++a) u[3 * k + std::size_t(a)] = v[a];
     }
-    if (decomposed(fs)) parallel::sum_disjoint(u);
+    if (exchange && decomposed(fs)) parallel::sum_disjoint(u);
     std::vector<Vec3> out(points.size());
     for (std::size_t k = 0; k < points.size(); ++k)
         out[k] = Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]);

@@ -12,6 +12,7 @@
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/dem/grain_heating.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/parallel/digest.hpp"
 
 namespace bridgelb::coupling {
@@ -327,10 +328,17 @@ double Heat::temperature_at(const Vec3& x) const {
 }
 
 Heat::Samples Heat::sample(std::span<const Vec3> points, const lbm::Fluid<double>* fluid) const {
+    auto v = block_samples(points, fluid);
+    if (decomposed_) parallel::sum_disjoint(v);
+    return finish_samples(points, v, fluid != nullptr);
+}
+
+std::vector<double> Heat::block_samples(std::span<const Vec3> points,
+                                        const lbm::Fluid<double>* fluid) const {
     // Per point: the 8 cells' temperatures around it, whether each is a fluid cell of this
     // block, and ν of the cell holding it; the cells of the whole lattice, each rank filling
     // those of its block (zero elsewhere, so the sum over the ranks is exact).
-    constexpr std::size_t kPer = 17;
+    constexpr std::size_t kPer = kSampleValues;
     const std::size_t np = points.size();
     std::vector<double> v(np * kPer, 0.0);
     const auto flags = th_.flags();
@@ -367,10 +375,16 @@ Heat::Samples Heat::sample(std::span<const Vec3> points, const lbm::Fluid<double
             if (local(c[0], c[1], c[2], l)) e[16] = fluid->viscosity_at(std::int64_t(l));
         }
     }
-    if (decomposed_) parallel::sum_disjoint(v);
+    return v;
+}
+
+Heat::Samples Heat::finish_samples(std::span<const Vec3> points, std::span<const double> v,
+                                   bool viscosity) const {
+    constexpr std::size_t kPer = kSampleValues;
+    const std::size_t np = points.size();
     Samples out;
     out.temperature.resize(np);
-    if (fluid) out.viscosity.resize(np);
+    if (viscosity) out.viscosity.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
         const double* e = &v[p * kPer];
         const Vec3 g = (points[p] - lattice_origin_) / dx_ - Vec3(0.5, 0.5, 0.5);
@@ -386,7 +400,7 @@ Heat::Samples Heat::sample(std::span<const Vec3> points, const lbm::Fluid<double
                     sw += w, sT += w * e[slot];
                 }
         out.temperature[p] = sw > 1e-12 ? reference_ + sT / sw : kNaN;
-        if (fluid) out.viscosity[p] = e[16];
+        if (viscosity) out.viscosity[p] = e[16];
     }
     return out;
 }
@@ -418,6 +432,10 @@ void Heat::heat_grains(
     const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities) {
     auto& P = dem.particles();
     heated_ = 0;
+    if (grain_ranks_) {
+        heat_own_grains(dem, fluid, dt, resolved, fluid_velocities);
+        return;
+    }
     // Where each grain feels the mud: six points 1.5 dx outside a resolved grain, the centre of
     // an unresolved one; sampled for all grains at once (one exchange on ranks).
     const int per = resolved ? 6 : 1;
@@ -469,9 +487,81 @@ void Heat::heat_grains(
     }
 }
 
+void Heat::divide_grains(parallel::DemExchange& exchange) {
+    grain_ranks_ = &exchange;
+}
+
+void Heat::heat_own_grains(
+    dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
+    const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities) {
+    if (resolved)
+        throw RunError("Heat: resolved grains are not divided between the ranks (--grains)");
+    auto& P = dem.particles();
+    const std::size_t n = P.size();
+    // Every rank samples its cells for the grains it holds (its own and its copies, one point a
+    // grain: its centre); the owner adds the copies' parts. Each cell is one rank's, so the sum
+    // is exact and the owner's samples are one rank's bit for bit.
+    auto v = block_samples(P.x, &fluid);
+    grain_ranks_->sum_to_owners(dem, v, int(kSampleValues));
+    const auto at = finish_samples(P.x, v, true);
+    std::vector<double> u(3 * n);
+    {
+        const auto part = fluid_velocities(P.x);  // this rank's cells' share
+        for (std::size_t i = 0; i < n; ++i)
+            for (int a = 0; a < 3; ++a) u[3 * i + std::size_t(a)] = part[i][a];
+    }
+    grain_ranks_->sum_to_owners(dem, u, 3);
+    std::vector<double> fresh;  // the activations found here: id, time, x
+    for (std::size_t i = 0; i < n; ++i) {
+        if (P.ghost[i]) continue;
+        const auto& ex = dem.species()[std::size_t(P.species[i])].expansion;
+        if (ex.enabled && ex.trigger == dem::Expansion::Trigger::Temperature && P.active[i] &&
+            !activated_ids_.count(P.id[i]))
+            fresh.insert(fresh.end(),
+                         {double(P.id[i]), P.t_active[i], P.x[i].x(), P.x[i].y(), P.x[i].z()});
+        if (std::isnan(at.temperature[i])) continue;  // no mud around it: its temperature kept
+        const double nu = at.viscosity[i] * dx_ * dx_ / dt;
+        heat_one(dem, i, at.temperature[i], Vec3(u[3 * i], u[3 * i + 1], u[3 * i + 2]), nu, dt);
+    }
+    // The copies take their owner's temperature: they activate with it in the DEM's step.
+    grain_ranks_->copy_to_ghosts(dem, dem.temperature(), 1);
+    // Every rank keeps every activation, in id order within a step as one rank records them.
+    share_activations(fresh);
+}
+
+void Heat::share_activations(const std::vector<double>& fresh) {
+    constexpr std::size_t kPer = 5;
+    const auto counts = parallel::all_gather(std::int64_t(fresh.size() / kPer));
+    const std::int64_t most = *std::max_element(counts.begin(), counts.end());
+    if (most == 0) return;
+    std::vector<double> padded(fresh);
+    padded.resize(std::size_t(most) * kPer, kNaN);
+    const auto all = parallel::all_gather(padded);
+    std::vector<Activation> found;
+    for (std::size_t k = 0; k + kPer <= all.size(); k += kPer)
+        if (!std::isnan(all[k]))
+            found.push_back(
+                {std::int64_t(all[k]), all[k + 1], Vec3(all[k + 2], all[k + 3], all[k + 4])});
+    std::sort(found.begin(), found.end(),
+              [](const Activation& a, const Activation& b) { return a.id < b.id; });
+    for (const auto& a : found)
+        if (activated_ids_.insert(a.id).second) activations_.push_back(a);
+}
+
 void Heat::adopt_new_grains(dem::System& dem) const {
     auto& P = dem.particles();
     auto& T = dem.temperature();
+    if (grain_ranks_) {
+        // Divided grains: the owners sample their own grains (as heat_own_grains), the copies
+        // take their owner's.
+        auto v = block_samples(P.x, nullptr);
+        grain_ranks_->sum_to_owners(dem, v, int(kSampleValues));
+        const auto Tf = finish_samples(P.x, v, false).temperature;
+        for (std::size_t i = 0; i < P.size(); ++i)
+            if (!P.ghost[i] && std::isnan(T[i])) T[i] = std::isnan(Tf[i]) ? p_.initial : Tf[i];
+        grain_ranks_->copy_to_ghosts(dem, T, 1);
+        return;
+    }
     std::vector<std::size_t> fresh;
     std::vector<Vec3> where;
     for (std::size_t i = 0; i < P.x.size(); ++i)
@@ -611,8 +701,13 @@ nlohmann::json Heat::summary() const {
     for (std::size_t r = 0; r < ranks.size(); r += 2)
         lo = std::min(lo, ranks[r]), hi = std::max(hi, ranks[r + 1]);
     if (hi >= lo) j["min_fluid_temperature_K"] = lo, j["max_fluid_temperature_K"] = hi;
-    if (heated_ > 0)
-        j["grains"] = {{"min_heating_time_s", min_tau_}, {"max_temperature_K", max_grain_T_}};
+    long long heated = heated_;
+    double min_tau = heated_ > 0 ? min_tau_ : std::numeric_limits<double>::infinity(),
+           max_T = heated_ > 0 ? max_grain_T_ : -std::numeric_limits<double>::infinity();
+    if (grain_ranks_)  // divided grains: each rank heated its own
+        heated = (long long)parallel::sum(std::int64_t(heated)), min_tau = parallel::min(min_tau),
+        max_T = parallel::max(max_T);
+    if (heated > 0) j["grains"] = {{"min_heating_time_s", min_tau}, {"max_temperature_K", max_T}};
     j["activated"] = activations_.size();
     // parallel/digest.hpp: every cell's populations, equal across rank counts when they are
     j["populations_digest"] = fmt::format(

@@ -49,8 +49,9 @@ std::vector<SnapshotGrain> read_snapshot(const std::string& file, double time, d
         std::string cell;
         std::vector<double> v;
         while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-        if (v.size() != 9)
-            throw InputError(fmt::format("compare-drag: {} line {}: {} columns, expected 9", file, row, v.size()));
+        if (v.size() < 9)  // (a run with [thermal] adds T_K)
+            throw InputError(fmt::format("compare-drag: {} line {}: {} columns, expected 9 or more",
+                                         file, row, v.size()));
         by_time[v[1]].push_back({(long long)v[0], Vec3(v[5], v[6], v[7]), v[8]});
     }
     if (by_time.empty()) throw InputError("compare-drag: --grains-csv '" + file + "' holds no grain rows");

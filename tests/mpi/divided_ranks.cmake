@@ -17,6 +17,13 @@ else()
   string(REPLACE "," ";" SUMMARY_KEYS "${SUMMARY_KEYS}")
 endif()
 include(${CMAKE_CURRENT_LIST_DIR}/ranks_common.cmake)
+# MAX_DT (K): the grains' temperatures (a case with [thermal]) within it too.
+set(dT_args)
+set(dT_what)
+if(MAX_DT)
+  set(dT_args --max-dT ${MAX_DT})
+  set(dT_what " or temperatures beyond ${MAX_DT} K")
+endif()
 
 function(summary_figures label out)
   file(READ ${WORKDIR}/${label}/${NAME}_summary.json j)
@@ -53,11 +60,11 @@ foreach(cfg ${CONFIGS})
     list(APPEND failed "${label}: summary ${figs}, one rank ${ref}")
   endif()
   execute_process(COMMAND /usr/bin/python3 ${TOOLS}/compare_grains_csv.py ${WORKDIR}/ranks1/${NAME}_grains.csv
-                          ${WORKDIR}/${label}/${NAME}_grains.csv --max-dx ${MAX_DX} --until ${UNTIL}
+                          ${WORKDIR}/${label}/${NAME}_grains.csv --max-dx ${MAX_DX} --until ${UNTIL} ${dT_args}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${NAME} ${label} (--grains divided) against one rank:\n${out}${err}")
   if(NOT rc EQUAL 0)
-    list(APPEND failed "${label}: positions beyond ${MAX_DX} m before t = ${UNTIL} s (or the rows differ)")
+    list(APPEND failed "${label}: positions beyond ${MAX_DX} m${dT_what} before t = ${UNTIL} s (or the rows differ)")
   endif()
 endforeach()
 if(failed)

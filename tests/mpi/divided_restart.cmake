@@ -19,6 +19,13 @@ else()
 endif()
 list(APPEND SETS simulation.end_time=0 output.grains_csv=true checkpoint.keep=10)
 include(${CMAKE_CURRENT_LIST_DIR}/ranks_common.cmake)
+# MAX_DT (K): the grains' temperatures (a case with [thermal]) within it too.
+set(dT_args)
+set(dT_what)
+if(MAX_DT)
+  set(dT_args --max-dT ${MAX_DT})
+  set(dT_what " or temperatures beyond ${MAX_DT} K")
+endif()
 
 function(summary_figures label out)
   file(READ ${WORKDIR}/${label}/${NAME}_summary.json j)
@@ -109,11 +116,11 @@ if(NOT figs STREQUAL ref)
   list(APPEND failed "the chain ends with summary ${figs}, the straight run ${ref}")
 endif()
 execute_process(COMMAND /usr/bin/python3 ${TOOLS}/compare_grains_csv.py ${WORKDIR}/straight/${NAME}_grains.csv
-                        ${WORKDIR}/chain_grains.csv --max-dx ${MAX_DX} --until ${UNTIL}
+                        ${WORKDIR}/chain_grains.csv --max-dx ${MAX_DX} --until ${UNTIL} ${dT_args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${NAME}: the chain ${STAGES} (--grains divided on ranks) against one straight rank:\n${out}${err}")
 if(NOT rc EQUAL 0)
-  list(APPEND failed "positions beyond ${MAX_DX} m before t = ${UNTIL} s (or the rows differ)")
+  list(APPEND failed "positions beyond ${MAX_DX} m${dT_what} before t = ${UNTIL} s (or the rows differ)")
 endif()
 if(failed)
   string(REPLACE ";" "\n" failed "${failed}")

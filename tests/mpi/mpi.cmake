@@ -287,13 +287,13 @@ endforeach()
 # sums (4.5e-7 m at 30 ms, 1.5e-5 m at 55 ms) and the injector's overlap tests may then place
 # other grains (on 2x2x1: 203 grains at 55 ms against 213); the bridge forms in every run.
 function(bridgelb_mpi_divided_test name case configs max_dx until)
-  cmake_parse_arguments(M "" "" "SETS;SUMMARY_KEYS" ${ARGN})
+  cmake_parse_arguments(M "" "MAX_DT" "SETS;SUMMARY_KEYS" ${ARGN})
   string(REPLACE ";" "," sets "${M_SETS}")
   string(REPLACE ";" "," keys "${M_SUMMARY_KEYS}")
   add_test(NAME mpi.divided_${name}
            COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCASE=${case}
                    -DNAME=${name} -DCONFIGS=${configs} -DMAX_DX=${max_dx} -DUNTIL=${until}
-                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys}
+                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys} -DMAX_DT=${M_MAX_DT}
                    -DWORKDIR=${MPI_WORK}/divided_${name}
                    -P ${MPI_DIR}/divided_ranks.cmake)
   set_tests_properties(mpi.divided_${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
@@ -302,14 +302,21 @@ endfunction()
 bridgelb_mpi_divided_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 2,4,4:2x2x1 1e-12 1)
 bridgelb_mpi_divided_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4:2x2x1 1e-9 0.025
   SETS output.grains_csv=true output.grains_csv_interval=0.005 SUMMARY_KEYS bridge)
+# With the mud's temperature (the hot fracture faces above): each rank samples its cells for its
+# grains and copies, the owners complete the samples (exact: each cell is one rank's) and heat
+# their grains, the copies take the owner's temperature. The grains' temperatures in the CSV
+# (T_K) within 1e-5 K of one rank's up to 25 ms (measured: equal to 10 ms, the 12th digit at
+# 15 ms, 2.2e-6 / 3.2e-6 K at 20–25 ms on 2 / 2x2x1 ranks: the 1e-10 m of the positions in
+# the faces' gradient of ~1e5 K/m; 0.15 K at 30 ms as the positions drift).
+bridgelb_mpi_divided_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.toml 2,4:2x2x1 1e-9 0.025
+  MAX_DT 1e-5
+  SETS output.grains_csv=true output.grains_csv_interval=0.005 ${pour_thermal}
+       simulation.name=unresolved_pour_thermal SUMMARY_KEYS bridge)
 # What divided grains do not support yet is refused, naming the option.
 bridgelb_mpi_refusal(divided_one_rank 1 ${MPI_DIR}/unresolved_settling.toml "--grains;divided"
   "--grains divided divides the grains between MPI ranks")
 bridgelb_mpi_refusal(divided_resolved 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml "--grains;divided"
   "--grains divided: simulation.mode = \"resolved\" holds every grain on every rank")
-bridgelb_mpi_refusal(divided_thermal 2 ${MPI_DIR}/unresolved_pour.toml
-  "--grains;divided;--set;dem.inject.enabled=false;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
-  "--grains divided: the mud's temperature")
 # Restart with divided grains (tests/mpi/divided_restart.cmake): a checkpoint holds the owners'
 # grains gathered in id order with their springs and the coupler's memory of each (the file one
 # rank writes), and a restart on any rank count divides them anew. The settling box along
@@ -319,7 +326,7 @@ bridgelb_mpi_refusal(divided_thermal 2 ${MPI_DIR}/unresolved_pour.toml
 # mpi.divided_unresolved_pour, the bridge formed; its 2-rank stage twice bitwise the same
 # checkpoint.
 function(bridgelb_mpi_divided_restart_test name case stages every max_dx until)
-  cmake_parse_arguments(M "" "AGAIN" "SETS;SUMMARY_KEYS" ${ARGN})
+  cmake_parse_arguments(M "" "AGAIN;MAX_DT" "SETS;SUMMARY_KEYS" ${ARGN})
   string(REPLACE ";" "," sets "${M_SETS}")
   string(REPLACE ";" "," keys "${M_SUMMARY_KEYS}")
   set(again)
@@ -329,7 +336,7 @@ function(bridgelb_mpi_divided_restart_test name case stages every max_dx until)
   add_test(NAME mpi.divided_restart_${name}
            COMMAND ${CMAKE_COMMAND} -DBRIDGELB=$<TARGET_FILE:bridgelb> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCASE=${case}
                    -DNAME=${name} -DSTAGES=${stages} -DEVERY=${every} -DMAX_DX=${max_dx} -DUNTIL=${until}
-                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys} ${again}
+                   -DTOOLS=${CMAKE_SOURCE_DIR}/tools -DSETS=${sets} -DSUMMARY_KEYS=${keys} -DMAX_DT=${M_MAX_DT} ${again}
                    -DWORKDIR=${MPI_WORK}/divided_restart_${name}
                    -P ${MPI_DIR}/divided_restart.cmake)
   set_tests_properties(mpi.divided_restart_${name} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
@@ -340,3 +347,9 @@ bridgelb_mpi_divided_restart_test(unresolved_settling ${MPI_DIR}/unresolved_sett
 bridgelb_mpi_divided_restart_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml
   2,4:2x2x1,1,2 80 1e-9 0.025 AGAIN 0
   SETS output.grains_csv_interval=0.005 SUMMARY_KEYS bridge)
+# With the mud's temperature: the grains' temperatures and the thermal lattice cross the
+# restarts too (temperatures within 1e-5 K to 25 ms, as mpi.divided_unresolved_pour_thermal).
+bridgelb_mpi_divided_restart_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.toml
+  2,4:2x2x1,1 80 1e-9 0.025 MAX_DT 1e-5
+  SETS output.grains_csv_interval=0.005 ${pour_thermal} simulation.name=unresolved_pour_thermal
+  SUMMARY_KEYS bridge)

@@ -120,6 +120,7 @@ class CoupledOutput {
     bool root_ = true;  // rank 0 (or the one rank): the rank that writes the files
     std::optional<ResumablePvd> pvd_;
     std::ofstream csv_, grains_csv_;
+    bool grains_header_due_ = false;  // written with the first rows (T_K with a temperature)
     study::BridgeOptions bo_;
     double pair_gap_ = 0;
     std::vector<int> other_open_;  // open faces other than the loss face

@@ -168,6 +168,10 @@ class Coupler {
         for (const Vec3& p : x) u.push_back(fluid_velocity(p));
         return u;
     }
+    /// fluid_velocities without the exchange, for grains divided between the ranks: this rank's
+    /// share (the points whose cell it holds; zero at the others), so that the ranks holding
+    /// a grain complete it by a sum (coupling::Heat). Not collective.
+    virtual std::vector<Vec3> fluid_velocities_here(std::span<const Vec3> x) const;
     /// Total momentum of the lattice fluid, kg·m/s (resolved: including the fluid inside grains).
     virtual Vec3 fluid_momentum() const = 0;
     /// Relative change of the fluid mass since the start.

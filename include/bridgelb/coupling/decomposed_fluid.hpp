@@ -44,9 +44,12 @@ std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3
 
 /// The fluid's velocity (m/s) at each point: velocity_of(cell) on the block holding it, zero
 /// outside the fluid; on ranks the holder's value for every rank (an exact sum). Collective.
+/// exchange = false: this block's share only (zero at the points other blocks hold), not
+/// collective.
 std::vector<Vec3> velocities_at(const FluidSetup& fs, const Vec3& origin, double dx,
                                 std::span<const Vec3> points,
-                                const std::function<Vec3(const std::array<int, 3>&)>& velocity_of);
+                                const std::function<Vec3(const std::array<int, 3>&)>& velocity_of,
+                                bool exchange = true);
 
 /// The summary's populations digest (equal across rank counts when the populations are, bit
 /// for bit) and, on ranks, the rank grid and the halo's bytes and seconds per step (the halo

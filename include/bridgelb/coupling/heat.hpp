@@ -30,6 +30,10 @@
 #include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/units/converter.hpp"
 
+namespace bridgelb::parallel {
+class DemExchange;
+}
+
 namespace bridgelb::coupling {
 
 /// The [thermal] keys, SI.
@@ -83,6 +87,15 @@ class Heat {
         const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities);
     /// Grains without a temperature (new ones) take the mud's where they are.
     void adopt_new_grains(dem::System& dem) const;
+    /// The unresolved mode's grains divided between the ranks (`--grains divided`): from now
+    /// on each rank heats its own grains, sampling its cells for its own grains and its copies
+    /// and adding the copies' parts on the owner (exchange.sum_to_owners: exact, each cell is
+    /// one rank's), and gives the copies their owner's temperature; heat_grains'
+    /// fluid_velocities then returns this rank's share at each of its grains' centres (the
+    /// cells it holds, zero elsewhere: Coupler::fluid_velocities_here). Activations are shared,
+    /// so every rank keeps them all (summary, checkpoints). The exchange must reach the cells
+    /// around a grain's centre (≥ √3 dx).
+    void divide_grains(parallel::DemExchange& exchange);
     /// Mud temperature (K) at a point: trilinear over the fluid cells around it; NaN where none.
     double temperature_at(const Vec3& x) const;
     /// The mud temperature (K, NaN where no fluid cell is around) at each point and, with
@@ -126,6 +139,17 @@ class Heat {
   private:
     Heat(const ThermalParams& p, const LatticeSetup& s, const units::Converter& conv,
          const parallel::Block& block);
+    // sample() in two parts: this block's cells' share of each point's values (kSampleValues a
+    // point, zero for the cells of other blocks), and the stencil's sum once they are complete.
+    static constexpr std::size_t kSampleValues = 17;
+    std::vector<double> block_samples(std::span<const Vec3> points,
+                                      const lbm::Fluid<double>* fluid) const;
+    Samples finish_samples(std::span<const Vec3> points, std::span<const double> values,
+                           bool viscosity) const;
+    void heat_own_grains(
+        dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
+        const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities);
+    void share_activations(const std::vector<double>& fresh);  // id, time, x per activation
     void heat_one(dem::System& dem, std::size_t i, double T_f, const Vec3& u_f, double nu_f,
                   double dt);
 
@@ -161,6 +185,7 @@ class Heat {
     std::vector<std::uint8_t> ghost_flags_;
     parallel::Block block_;
     std::set<std::int64_t> activated_ids_;
+    parallel::DemExchange* grain_ranks_ = nullptr;  // divided grains (divide_grains)
 };
 
 }  // namespace bridgelb::coupling

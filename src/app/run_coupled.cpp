@@ -73,8 +73,7 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
 // DEM's does, the coupler completes its per-grain sums between the ranks holding a grain.
 // A restart divides the checkpoint's grains (every rank reads them all) the same way. What
 // this version does not divide yet is refused.
-std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
-                                                     const coupling::LatticeSetup& s,
+std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetup& s,
                                                      const units::Converter& conv,
                                                      coupling::Coupler& coupler, dem::System& dem,
                                                      coupling::Heat* heat) {
@@ -91,12 +90,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const CoupledSetup& p,
             fmt::format("simulation.mode = \"{}\" holds every grain on every rank (only the "
                         "unresolved mode divides its grains so far)",
                         mode));
-    for (int a = 0; a < 3; ++a)
-        if (p.wrap[a] || dec->periodic()[std::size_t(a)])
-            refuse(
-                fmt::format("the lattice is periodic along {} (the grains' blocks do not join "
-                            "across a periodic seam yet)",
-                            "xyz"[a]));
     const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
     // The mud's temperature heats a grain from the 8 cells around its centre: every rank holding
     // one of them holds the grain (they lie within √3 dx of it).
@@ -189,7 +182,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     std::unique_ptr<parallel::DemExchange> grain_ranks;
     // (A restart divides the grains once it has read them.)
     if (divided && !ck.restarting())
-        grain_ranks = divide_grains(p, s, conv, *coupler, dem, heat.get());
+        grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -224,7 +217,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
-        if (divided) grain_ranks = divide_grains(p, s, conv, *coupler, dem, heat.get());
+        if (divided) grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
     } else {
         if (hooks.place_grains) hooks.place_grains(dem);
         coupler->grains_changed(dem);

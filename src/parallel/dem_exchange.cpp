@@ -141,7 +141,13 @@ DemBlocks DemBlocks::lattice(const Decomposition& dec, const Vec3& origin, doubl
         b.clear();
         for (int c : dec.cuts(k)) b.push_back(origin[k] + c * dx);
     }
+    d.periodic_ = dec.periodic();
     return d;
+}
+
+double DemBlocks::period(int k) const {
+    const auto& b = bounds_[std::size_t(k)];
+    return periodic_[std::size_t(k)] ? b.back() - b.front() : 0.0;
 }
 
 std::array<int, 3> DemBlocks::coords(int rank) const {
@@ -152,6 +158,7 @@ std::pair<double, double> DemBlocks::extent(int rank, int k) const {
     const int c = coords(rank)[std::size_t(k)];
     const auto& b = bounds_[std::size_t(k)];
     constexpr double inf = std::numeric_limits<double>::infinity();
+    if (periodic_[std::size_t(k)]) return {b[std::size_t(c)], b[std::size_t(c) + 1]};
     return {c == 0 ? -inf : b[std::size_t(c)], c == grid_[k] - 1 ? inf : b[std::size_t(c) + 1]};
 }
 
@@ -160,8 +167,12 @@ int DemBlocks::owner(const Vec3& x) const {
     for (int k = 0; k < 3; ++k) {
         // The inner boundaries at or below x: the slab index (outside the box the outer slab).
         const auto& b = bounds_[std::size_t(k)];
-        c[std::size_t(k)] =
-            int(std::upper_bound(b.begin() + 1, b.end() - 1, x[k]) - (b.begin() + 1));
+        double at = x[k];
+        if (const double L = period(k); L > 0) {  // its image in the box
+            at -= L * std::floor((at - b.front()) / L);
+            if (at >= b.back()) at = b.front();  // (round-off at the seam)
+        }
+        c[std::size_t(k)] = int(std::upper_bound(b.begin() + 1, b.end() - 1, at) - (b.begin() + 1));
     }
     return c[0] + grid_[0] * (c[1] + grid_[1] * c[2]);
 }
@@ -170,7 +181,10 @@ double DemBlocks::distance(int rank, const Vec3& x) const {
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
         const auto [b0, b1] = extent(rank, k);
-        const double o = x[k] < b0 ? b0 - x[k] : (x[k] > b1 ? x[k] - b1 : 0.0);
+        auto off = [&](double at) { return at < b0 ? b0 - at : (at > b1 ? at - b1 : 0.0); };
+        double o = off(x[k]);
+        if (const double L = period(k); L > 0)  // the nearest image
+            o = std::min({o, off(x[k] - L), off(x[k] + L)});
         d2 += o * o;
     }
     return std::sqrt(d2);
@@ -184,7 +198,11 @@ std::vector<int> DemBlocks::neighbours(int rank, double range) const {
         for (int k = 0; k < 3; ++k) {
             const auto [a0, a1] = extent(rank, k);
             const auto [b0, b1] = extent(r, k);
-            const double gap = std::max({0.0, b0 - a1, a0 - b1});
+            auto gap_to = [&](double shift) {
+                return std::max({0.0, b0 + shift - a1, a0 - b1 - shift});
+            };
+            double gap = gap_to(0);
+            if (const double L = period(k); L > 0) gap = std::min({gap, gap_to(-L), gap_to(L)});
             d2 += gap * gap;
         }
         if (std::sqrt(d2) < range) out.push_back(r);

@@ -300,6 +300,13 @@ function(bridgelb_mpi_divided_test name case configs max_dx until)
     ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()
 bridgelb_mpi_divided_test(unresolved_settling ${MPI_DIR}/unresolved_settling.toml 2,4,4:2x2x1 1e-12 1)
+# Periodic lattices: the blocks join across the seams (DemBlocks::lattice), so a grain's copies
+# reach the blocks its kernel wraps round to, and a grain that crosses a seam migrates to the
+# block beyond it. The periodic settling box (three grains thrown across both seams, from the
+# corner block of 2x2x1 into the opposite one) against one rank: the grains CSV to its 9 digits
+# (measured: equal); with the blocks not joined, 3.9 mm off (the test fails).
+bridgelb_mpi_divided_test(unresolved_settling_periodic ${MPI_DIR}/unresolved_settling_periodic.toml
+  2:2x1x1,2:1x2x1,4:2x2x1 1e-12 1)
 bridgelb_mpi_divided_test(unresolved_pour ${MPI_DIR}/unresolved_pour.toml 2,4:2x2x1 1e-9 0.025
   SETS output.grains_csv=true output.grains_csv_interval=0.005 SUMMARY_KEYS bridge)
 # With the mud's temperature (the hot fracture faces above): each rank samples its cells for its

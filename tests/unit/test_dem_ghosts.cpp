@@ -187,3 +187,40 @@ TEST(DemBlocks, LatticeBlocksOwnTheGrainsOfTheirCells) {
     const auto e = DemBlocks::split(Vec3(0, 0, 0), Vec3(10e-3, 4e-3, 4e-3), 2, {2, 1, 1}, 1e-3);
     EXPECT_EQ(e.describe(), "2×1×1, blocks 5 × 4 × 4 mm");
 }
+
+// A periodic lattice's blocks join across the seam: a point beyond a periodic face belongs to
+// the block of its image, distances are to the nearest image, and the first and last blocks of
+// a periodic axis are neighbours (a grain's kernel wraps round to the other side).
+TEST(DemBlocks, PeriodicLatticeBlocksJoinAcrossTheSeam) {
+    using parallel::DemBlocks;
+    constexpr int NX = 24, NY = 8, NZ = 6;
+    const std::vector<std::uint8_t> flags(std::size_t(NX) * NY * NZ, 0);
+    const auto d =
+        parallel::Decomposition::balanced({NX, NY, NZ}, {true, false, false}, 3, {3, 1, 1}, flags);
+    ASSERT_EQ(d.cuts(0), (std::vector<int>{0, 8, 16, 24}));
+    const Vec3 origin(1e-3, 0, 0);
+    const double dx = 0.5e-3, L = NX * dx;
+    const auto b = DemBlocks::lattice(d, origin, dx);
+    const double y = 2e-3, z = 1e-3;
+    // Ownership: the image in the box (a non-periodic axis keeps its outer slabs).
+    EXPECT_EQ(b.owner(Vec3(origin.x() + 0.5 * dx, y, z)), 0);
+    EXPECT_EQ(b.owner(Vec3(origin.x() - 0.5 * dx, y, z)), 2);      // beyond x_min: the last block
+    EXPECT_EQ(b.owner(Vec3(origin.x() + L + 0.5 * dx, y, z)), 0);  // beyond x_max: the first
+    EXPECT_EQ(b.owner(Vec3(origin.x() + 10 * dx, -1.0, z)), 1);
+    // A point half a cell inside block 2's far face is half a cell from block 0 across the seam,
+    // and 7.5 cells from block 1.
+    const Vec3 near_seam(origin.x() + L - 0.5 * dx, y, z);
+    EXPECT_NEAR(b.distance(0, near_seam), 0.5 * dx, 1e-15);
+    EXPECT_NEAR(b.distance(1, near_seam), 7.5 * dx, 1e-15);
+    EXPECT_EQ(b.distance(2, near_seam), 0.0);
+    // Neighbours: block 0 reaches block 2 across the seam at any range.
+    EXPECT_EQ(b.neighbours(0, 0.1 * dx), (std::vector<int>{1, 2}));
+    EXPECT_EQ(b.neighbours(2, 0.1 * dx), (std::vector<int>{0, 1}));
+    // Without the periodic axis the outer blocks stay apart.
+    const auto open =
+        parallel::Decomposition::balanced({NX, NY, NZ}, {false, false, false}, 3, {3, 1, 1}, flags);
+    const auto c = DemBlocks::lattice(open, origin, dx);
+    EXPECT_EQ(c.neighbours(0, 0.1 * dx), (std::vector<int>{1}));
+    EXPECT_EQ(c.owner(Vec3(origin.x() - 0.5 * dx, y, z)), 0);
+    EXPECT_NEAR(c.distance(0, near_seam), 15.5 * dx, 1e-15);
+}

@@ -32,7 +32,8 @@ class Decomposition;
 
 /// Blocks of space over a rank grid A×B×C (rank = a + A (b + B c)), cut along each axis at
 /// given planes; the outer faces extend to infinity (a grain beyond the box is in the block
-/// next to it).
+/// next to it), except along a periodic axis, where the box's two faces are one seam: a point
+/// belongs to the block of its image in the box, and distances are to the nearest image.
 class DemBlocks {
   public:
     /// Equal blocks of the box [lo, hi]. grid = {0, 0, 0}: the factorisation of `ranks` with
@@ -43,7 +44,10 @@ class DemBlocks {
     /// The blocks of a decomposed lattice in space (cell i spans [origin + i dx, origin +
     /// (i + 1) dx)), so that a grain belongs to the rank holding the cell of its centre. Blocks
     /// narrower than a grain's range are allowed: their neighbours then include the blocks
-    /// beyond the face ones. The lattice's periodic seams are not joined (the DEM has none).
+    /// beyond the face ones. The lattice's periodic axes are periodic here too, so that a
+    /// grain's copies reach the blocks its kernel wraps round to (the DEM's contacts do not
+    /// act across a seam: a copy there stays at its owner's position, far from the other
+    /// side's grains).
     static DemBlocks lattice(const Decomposition& d, const Vec3& origin, double dx);
     int ranks() const { return grid_[0] * grid_[1] * grid_[2]; }
     const std::array<int, 3>& grid() const { return grid_; }
@@ -53,7 +57,7 @@ class DemBlocks {
     double distance(int rank, const Vec3& x) const;
     /// The other ranks whose blocks come within `range` of this rank's block, ascending: those
     /// its grains' ghosts and migrants go to (the ≤ 26 blocks around it while blocks are at
-    /// least a range wide; the DEM box has no periodic faces, so none wrap round).
+    /// least a range wide; across a periodic seam too).
     std::vector<int> neighbours(int rank, double range) const;
     /// "2×1×1, blocks 15 × 12 × 14 mm".
     std::string describe() const;
@@ -64,9 +68,13 @@ class DemBlocks {
     std::array<std::vector<double>, 3> bounds_{std::vector<double>{0, 1}, std::vector<double>{0, 1},
                                                std::vector<double>{0, 1}};
     std::array<int, 3> grid_{1, 1, 1};
+    std::array<bool, 3> periodic_{false, false, false};
     std::array<int, 3> coords(int rank) const;
-    /// The block's extent along axis k, its outer faces at ±infinity.
+    /// The block's extent along axis k, its outer faces at ±infinity (a periodic axis: at the
+    /// box's faces).
     std::pair<double, double> extent(int rank, int k) const;
+    /// The box's length along a periodic axis k (0 along the others).
+    double period(int k) const;
 };
 
 /// Communication figures of a run so far (this rank's).

@@ -136,7 +136,8 @@ void add_core_keys(Schema& s) {
                    true));
     s.add(bool_key("output.grains_csv",
                    "resolved / unresolved: write the per-grain rows of NAME_grains.csv (id, time, "
-                   "hydrodynamic force, position, diameter), every output.grains_csv_interval",
+                   "hydrodynamic force, position, diameter; with [thermal] the temperature T_K), "
+                   "every output.grains_csv_interval",
                    true));
     s.add(real_key("output.grains_csv_interval", "s",
                    "simulated time between the rows of NAME_grains.csv (0: with the grain frames)",

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     run->add_option(
            "--grains", grains,
            "on MPI ranks: \"replicated\" (every rank steps every grain; bitwise one rank's) "
-           "or \"divided\" (each rank its block's grains; unresolved mode)")
+           "or \"divided\" (each rank its block's grains; unresolved and resolved modes)")
         ->check(CLI::IsMember({"replicated", "divided"}));
 
     auto* check =

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 
 #include "bridgelb/app/checkpointing.hpp"
 #include "bridgelb/app/coupled_output.hpp"
@@ -67,6 +68,19 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
     return e;
 }
 
+// Per-grain values laid out as the grains `from` (their ids), laid out anew as the grains `to`:
+// a grain not among `from` gets zero.
+void follow_ids(std::span<const std::int64_t> from, std::span<const std::int64_t> to,
+                std::vector<Vec3>& values) {
+    if (std::equal(from.begin(), from.end(), to.begin(), to.end())) return;
+    std::unordered_map<std::int64_t, std::size_t> at;
+    for (std::size_t k = 0; k < from.size() && k < values.size(); ++k) at.emplace(from[k], k);
+    std::vector<Vec3> out(to.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < to.size(); ++i)
+        if (const auto it = at.find(to[i]); it != at.end()) out[i] = values[it->second];
+    values = std::move(out);
+}
+
 // --grains divided: each rank keeps the grains whose centre lies in its block of the lattice,
 // and holds copies of the others' within the contact range and the coupling's reach
 // (parallel::DemExchange over the lattice's blocks); the DEM steps on the ranks as the dry
@@ -76,9 +90,10 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
 std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetup& s,
                                                      const units::Converter& conv,
                                                      coupling::Coupler& coupler, dem::System& dem,
-                                                     coupling::Heat* heat) {
+                                                     coupling::Heat* heat, bool checkpoints) {
     const std::string mode = coupler.mode();
     const parallel::Decomposition* dec = coupler.decomposition();
+    const bool resolved = coupler.resolves_grains();
     auto refuse = [](const std::string& what) {
         throw InputError(
             fmt::format("--grains divided: {}; leave --grains out (every rank then "
@@ -90,6 +105,12 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetu
             fmt::format("simulation.mode = \"{}\" holds every grain on every rank (only the "
                         "unresolved mode divides its grains so far)",
                         mode));
+    if (resolved && heat)
+        refuse("the resolved mode's grains are not heated on divided ranks yet (thermal.enabled)");
+    if (resolved && checkpoints)
+        refuse(
+            "the resolved mode writes no checkpoint of divided grains yet (set "
+            "checkpoint.every_steps = 0 and run without --restart)");
     const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
     // The mud's temperature heats a grain from the 8 cells around its centre: every rank holding
     // one of them holds the grain (they lie within √3 dx of it).
@@ -100,9 +121,9 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetu
     const auto& P = dem.particles();
     dem.keep_share([&](std::size_t i) { return blocks.owner(P.x[i]) == me; });
     dem.set_exchange(ex.get());
-    ex->migrate(dem);
-    coupler.divide_grains(*ex);
+    coupler.divide_grains(*ex);  // (which may widen the copies' reach before the first layout)
     if (heat) heat->divide_grains(*ex);
+    ex->migrate(dem);
     return ex;
 }
 
@@ -182,7 +203,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     std::unique_ptr<parallel::DemExchange> grain_ranks;
     // (A restart divides the grains once it has read them.)
     if (divided && !ck.restarting())
-        grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
+        grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get(), ck.periodic() || ck.restarting());
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -217,7 +238,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
-        if (divided) grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
+        if (divided) grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get(), ck.periodic() || ck.restarting());
     } else {
         if (hooks.place_grains) hooks.place_grains(dem);
         coupler->grains_changed(dem);
@@ -251,7 +272,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
         if (p.face_type[f] == "velocity" && velocity_face.empty()) velocity_face = kFaceNames[f];
 
     std::string status = "completed";
-    std::vector<std::int64_t> ids_before;
+    std::vector<std::int64_t> ids_before, load_ids;
     // The breakdown of a step, when the caller asks (null: no clock is read).
     coupling::StepTimings* const tm = hooks.timings;
     coupler->set_timings(tm);
@@ -287,29 +308,58 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
         // fixed, and the loads it recomputes per substep (lubrication) added anew from each
         // substep's state. With no such load this is bitwise the single advance(substeps, dt)
         // call (the DEM re-forms its totals from the same load).
+        if (divided && coupler->resolves_grains()) {
+            // The virtual mass's memory of each grain (a recursive filter of its loads): the
+            // copies take their owner's, so the rank a grain moves to carries it on exactly.
+            std::vector<double> flat(6 * P.size(), 0.0);
+            for (std::size_t i = 0; i < P.size(); ++i)
+                if (const auto it = st.dv_prev.find(P.id[i]); it != st.dv_prev.end())
+                    for (int a = 0; a < 3; ++a)
+                        flat[6 * i + std::size_t(a)] = it->second.first[a],
+                                          flat[6 * i + 3 + std::size_t(a)] = it->second.second[a];
+            grain_ranks->copy_to_ghosts(dem, flat, 6);
+            for (std::size_t i = 0; i < P.size(); ++i)
+                if (P.ghost[i])
+                    st.dv_prev[P.id[i]] = {Vec3(flat[6 * i], flat[6 * i + 1], flat[6 * i + 2]),
+                                           Vec3(flat[6 * i + 3], flat[6 * i + 4], flat[6 * i + 5])};
+        }
         {
             coupling::ScopedTimer t(part(&coupling::StepTimings::grain_loads));
             coupler->grain_loads(dem, fh, th, st.dv_prev, P.fext, P.text);
         }
+        // Divided grains: the grains of this step's loads (a list build may move grains between
+        // the ranks and lay the copies out anew; each rank computed the loads of its copies too,
+        // as their owners did, so a grain's follow it by its id).
+        if (divided) load_ids.assign(P.id.begin(), P.id.end());
         if (coupler->has_substep_loads()) {
-            const std::vector<Vec3> fluid_load(P.fext);
+            std::vector<Vec3> fluid_load(P.fext);  // (the torques stay in text, with the grains)
             coupler->begin_substeps();
             for (int k = 0; k < p.substeps; ++k) {
+                if (divided && P.id != load_ids) {
+                    // moved by the last substep's list build: the loads and the gap candidates
+                    follow_ids(load_ids, P.id, fluid_load);
+                    follow_ids(load_ids, P.id, fh), follow_ids(load_ids, P.id, th);
+                    load_ids.assign(P.id.begin(), P.id.end());
+                    coupler->begin_substeps();
+                }
                 std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
                 coupler->add_substep_loads(dem, P.fext);
                 coupling::ScopedTimer t(part(&coupling::StepTimings::dem));
                 dem.advance(1, dt / p.substeps);
             }
+            if (divided && P.id != load_ids) follow_ids(load_ids, P.id, fluid_load);
             std::copy(fluid_load.begin(), fluid_load.end(), P.fext.begin());
         } else {
             coupling::ScopedTimer t(part(&coupling::StepTimings::dem));
             dem.advance(p.substeps, dt / p.substeps);
         }
         st.time = st.step * dt;
-        // Divided grains: the DEM's list builds moved grains between the ranks, and the loads
-        // moved with them (a grain's loads are what it carries into the DEM, fext and text).
-        if (divided)
-            fh.assign(P.fext.begin(), P.fext.end()), th.assign(P.text.begin(), P.text.end());
+        if (divided) {
+            if (P.id != load_ids) follow_ids(load_ids, P.id, fh), follow_ids(load_ids, P.id, th);
+            // The copies' x, v, ω as their owners' after the step's last kick (the DEM refreshes
+            // them after each drift, half a kick before): the coupling reads the copies' motion.
+            grain_ranks->refresh(dem);
+        }
         std::size_t bad = P.size();  // the first of this rank's grains that diverged
         for (std::size_t i = 0; i < P.size() && bad == P.size(); ++i)
             // A grain crossing more than half a cell per fluid step outruns the immersed boundary.
@@ -372,7 +422,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
             changed = exchange.inject(dem, *coupler) || changed;
             changed = grain_ranks->any(changed);
             if (changed) grain_ranks->migrate(dem);
-            fh.assign(P.fext.begin(), P.fext.end()), th.assign(P.text.begin(), P.text.end());
+            follow_ids(ids_before, P.id, fh), follow_ids(ids_before, P.id, th);
         } else if (P.size() < ids_before.size()) {
             std::size_t k = 0;
             for (std::size_t j = 0; j < P.size(); ++j) {

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <unordered_map>
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/coupler.hpp"
@@ -29,6 +30,7 @@
 #include "bridgelb/ibm/split_virtual_mass.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/rheology/lattice.hpp"
 #include "bridgelb/rheology/mapping.hpp"
@@ -54,15 +56,36 @@ class ResolvedCoupler final : public Coupler {
         rho_f_ = in.c.real("fluid.density");
         gravity_ = in.dem.params().gravity;
         cv_ = in.c.real("coupling.virtual_mass");
+        dem_ = &in.dem, d_max_ = in.d_max;
         if (in.c.flag("coupling.lubrication")) setup_lubrication(in);
     }
 
     std::string mode() const override { return "resolved"; }
     bool resolves_grains() const override { return true; }
 
+    // Divided grains: a rank holds every grain whose markers' stencils, enclosed cells or
+    // lubrication gaps reach its cells or its own grains. Markers lie inside the surface and
+    // their stencils within 1.5√3 dx of a marker, so 3 dx beyond the radius; a gap force acts up
+    // to the lubrication range beyond the two radii (set on the exchange, divide_grains).
+    double grain_reach() const override { return 0.5 * d_max_ + 3 * conv_.dx(); }
+
+    void divide_grains(parallel::DemExchange& exchange) override {
+        exchange.set_reach_beyond_radius(3 * conv_.dx(), lub_ ? lub_->settings().range : 0.0);
+        // The forcing's and the enclosed momenta's sums over the ranks holding each grain.
+        parallel::DemExchange* ex = &exchange;
+        const dem::System* dem = dem_;
+        ibm::BlockFrame f = cp_.forcing().frame();
+        f.sum_bodies = [ex, dem](std::span<double> v, std::span<const std::int64_t> offsets) {
+            ex->sum_over_holders(*dem, v, offsets);
+        };
+        cp_.set_frame(std::move(f));
+        grain_ranks_ = ex;
+    }
+
     void grains_changed(const dem::System& dem) override {
         to_bodies(dem);
         cp_.initialise(*fs_.fluid, bodies_);
+        enclosed_ids_ = dem.particles().id;
     }
 
     void before_fluid(const dem::System& dem) override {
@@ -71,6 +94,7 @@ class ResolvedCoupler final : public Coupler {
             ScopedTimer t(timings_ ? &timings_->forcing : nullptr);
             if (halo_) halo_->exchange();  // the predictor's populations across the cuts
             to_bodies(dem);
+            if (grain_ranks_) follow_enclosed(dem);
             cp_.before_fluid(*fs_.fluid, bodies_);
         }
         if (timings_) {  // the forcing times its own phases; the predictor is one of them
@@ -87,11 +111,13 @@ class ResolvedCoupler final : public Coupler {
         return step_mud(*fs_.fluid, mud_, local_);
     }
 
-    void after_fluid(const dem::System&, std::span<Vec3> force, std::span<Vec3> torque) override {
+    void after_fluid(const dem::System& dem, std::span<Vec3> force,
+                     std::span<Vec3> torque) override {
         ScopedTimer t(timings_ ? &timings_->enclosed : nullptr);
         const std::size_t n = bodies_.size();
         fl_force_.resize(n), fl_torque_.resize(n);
         cp_.after_fluid(*fs_.fluid, bodies_, fl_force_, fl_torque_, internal_);
+        enclosed_ids_ = dem.particles().id;
         const double dx = conv_.dx(), dt = conv_.dt(), rho = conv_.density();
         const double fs = rho * dx * dx * dx * dx / (dt * dt), ts = fs * dx;
         for (std::size_t i = 0; i < n && i < force.size(); ++i) {
@@ -206,7 +232,7 @@ class ResolvedCoupler final : public Coupler {
     void summarise(nlohmann::json& j) const override {
         j["coupling"]["forcing_sweeps"] = cp_.forcing().params().sweeps;
         j["coupling"]["internal_momentum"] = internal_;
-        j["coupling"]["markers"] = cp_.forcing().markers();
+        j["coupling"]["markers"] = markers();
         if (mud_) {
             j["rheology"] = rheology::to_json(*s_.mud);
             j["rheology_lattice"] = rheology::to_json(*mud_);
@@ -223,11 +249,14 @@ class ResolvedCoupler final : public Coupler {
                  {"range_dx", lub_->settings().range / conv_.dx()},
                  {"hydrodynamic_offset_dx", lub_->settings().offset / conv_.dx()},
                  {"viscosity_range_pa_s", {mu_lo_, mu_hi_}},
-                 {"pair_gap_substeps", lub_pair_substeps_},
-                 {"wall_gap_substeps", lub_wall_substeps_}});
+                 {"pair_gap_substeps", gap_substeps(lub_pair_substeps_)},
+                 {"wall_gap_substeps", gap_substeps(lub_wall_substeps_)}});
     }
 
     std::pair<double, Vec3> forcing_gain() const override {
+        // (collective among a grain's holders: a diverged grain's message on its own rank
+        // cannot ask the others; divided grains give no gain)
+        if (grain_ranks_) return {0.0, Vec3::Zero()};
         const auto g = cp_.forcing().gain();
         if (g.body < 0 || std::size_t(g.body) >= bodies_.size()) return {g.value, Vec3::Zero()};
         const auto& x = bodies_[std::size_t(g.body)].x;
@@ -270,7 +299,55 @@ class ResolvedCoupler final : public Coupler {
         return b;
     }
 
-    void to_bodies(const dem::System& dem) { bodies_ = bodies_of(dem); }
+    void to_bodies(const dem::System& dem) {
+        bodies_ = bodies_of(dem);
+        bodies_ghost_.assign(dem.particles().ghost.begin(), dem.particles().ghost.end());
+    }
+
+    // The markers of every grain (divided grains: each owner's, summed; collective then).
+    long long markers() const {
+        if (!grain_ranks_) return (long long)cp_.forcing().markers();
+        std::int64_t own = 0;  // (the bodies of the last forcing, and which were copies)
+        const std::size_t n = std::min(bodies_.size(), bodies_ghost_.size());
+        for (std::size_t b = 0; b < n && b + 1 <= cp_.forcing().bodies(); ++b)
+            if (!bodies_ghost_[b]) own += std::int64_t(cp_.forcing().body_markers(b));
+        return (long long)parallel::sum(own);
+    }
+    // Divided grains: each rank's gaps, summed (a pair across a cut counts on both its ranks).
+    long long gap_substeps(long long mine) const {
+        return grain_ranks_ ? (long long)parallel::sum(std::int64_t(mine)) : mine;
+    }
+
+    // Divided grains: the DEM's list builds move grains between the ranks and lay the copies
+    // out anew, so the enclosed momenta of the last step follow each grain by its id; every
+    // rank holding a grain computes the same (the sums are completed among them), and a copy
+    // new here takes its owner's.
+    void follow_enclosed(const dem::System& dem) {
+        const auto& ids = dem.particles().id;
+        const auto& L = cp_.enclosed_momentum();
+        const auto& A = cp_.enclosed_angular_momentum();
+        // (collective: every rank copies when any rank's grains moved)
+        if (!grain_ranks_->any(ids != enclosed_ids_)) return;
+        const bool known = L.size() == enclosed_ids_.size() && A.size() == L.size();
+        std::unordered_map<std::int64_t, std::size_t> at;
+        if (known)
+            for (std::size_t k = 0; k < enclosed_ids_.size(); ++k) at.emplace(enclosed_ids_[k], k);
+        const std::size_t n = ids.size();
+        std::vector<double> flat(6 * n, 0.0);
+        for (std::size_t i = 0; i < n; ++i)
+            if (const auto it = at.find(ids[i]); it != at.end())
+                for (int a = 0; a < 3; ++a)
+                    flat[6 * i + std::size_t(a)] = L[it->second][std::size_t(a)],
+                                      flat[6 * i + 3 + std::size_t(a)] =
+                                          A[it->second][std::size_t(a)];
+        grain_ranks_->copy_to_ghosts(dem, flat, 6);
+        std::vector<ibm::V3> lin(n), ang(n);
+        for (std::size_t i = 0; i < n; ++i)
+            lin[i] = {flat[6 * i], flat[6 * i + 1], flat[6 * i + 2]},
+            ang[i] = {flat[6 * i + 3], flat[6 * i + 4], flat[6 * i + 5]};
+        cp_.restore_enclosed(std::move(lin), std::move(ang));
+        enclosed_ids_ = ids;
+    }
 
     void setup_lubrication(const CouplerInput& in) {
         const auto& conv = conv_;
@@ -374,6 +451,7 @@ class ResolvedCoupler final : public Coupler {
     bool local_ = false, internal_ = true;
     ibm::ResolvedCoupling cp_;
     std::vector<ibm::Body> bodies_;
+    std::vector<std::uint8_t> bodies_ghost_;  // which of them were copies (divided grains)
     std::vector<ibm::V3> fl_force_, fl_torque_;
     double mass0_ = 1;
     double rho_f_ = 0, cv_ = 0;
@@ -385,6 +463,12 @@ class ResolvedCoupler final : public Coupler {
     // Gaps that carried a force, summed over substeps (this run segment: not checkpointed).
     long long lub_pair_substeps_ = 0, lub_wall_substeps_ = 0;
     StepTimings* timings_ = nullptr;
+    // Divided grains (divide_grains): the dem the loop passes, the exchange that lays it out,
+    // and the grains of the enclosed momenta kept from the last step.
+    const dem::System* dem_ = nullptr;
+    parallel::DemExchange* grain_ranks_ = nullptr;
+    std::vector<std::int64_t> enclosed_ids_;
+    double d_max_ = 0;
 };
 
 // The resolution limit: below ~6 cells per diameter the regularised delta function smears

@@ -257,7 +257,7 @@ void ResolvedCoupling::enclosed(const lbm::Fluid<Real>& fl, std::span<const Body
         for (int a = 0; a < 3; ++a)
             flat[at[b] + std::size_t(a)] = lin[b][a], flat[at[b] + 3 + std::size_t(a)] = ang[b][a];
     }
-    frame.sum(flat);
+    frame.complete(flat, std::vector<std::int64_t>(at.begin(), at.end()));
     for (std::size_t b = 0; b < n; ++b) {
         const double* t = flat.data() + at[b];
         if (cells[b].empty()) {

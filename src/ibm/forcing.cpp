@@ -61,7 +61,10 @@ MultiDirectForcing::Gain MultiDirectForcing::gain() const {
     for (std::size_t m = 0; m < nm; ++m)
         for (std::size_t k = m * W3; k < (m + 1) * W3; ++k)
             rows[m] += m_w_[k] * sc[std::size_t(m_slot_[k])];
-    if (frame_.decomposed()) frame_.sum(rows);
+    if (frame_.decomposed()) {
+        std::vector<std::int64_t> seg(body_first_.begin(), body_first_.end());
+        frame_.complete(rows, seg);
+    }
     Gain g;
     std::size_t b = 0;
     for (std::size_t m = 0; m < nm; ++m) {
@@ -496,6 +499,11 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                         at_[std::size_t(m)] + (straddles_[std::size_t(m)] ? W3 : 1);
                 grow(exact_, 3 * std::size_t(at_[std::size_t(nm)]));
                 grow(whole_w_, std::size_t(at_[std::size_t(nm)]));
+                // each body's segment of the completed arrays (one and three values a term)
+                seg1_.resize(std::size_t(nb) + 1), seg3_.resize(std::size_t(nb) + 1);
+                for (std::int64_t b = 0; b <= nb; ++b)
+                    seg1_[std::size_t(b)] = at_[body_first_[std::size_t(b)]],
+                    seg3_[std::size_t(b)] = 3 * seg1_[std::size_t(b)];
             }
 #pragma omp barrier
             double* ex = exact_.data();
@@ -509,7 +517,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                 for (int k = 0; k < W3; ++k) ex[a + k] = m_w_[std::size_t(m * W3 + k)];
             }
 #pragma omp master
-            frame_.sum(std::span<double>(ex, std::size_t(at_[std::size_t(nm)])));
+            frame_.complete(std::span<double>(ex, std::size_t(at_[std::size_t(nm)])), seg1_);
 #pragma omp barrier
             // every entry's normalised weight kept (whole_w_: the completions below need them
             // all), this block's entries normalised in place
@@ -553,7 +561,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
         }
         if (dec) {
 #pragma omp master
-            frame_.sum(std::span<double>(exact_.data(), std::size_t(at_[std::size_t(nm)])));
+            frame_.complete(std::span<double>(exact_.data(), std::size_t(at_[std::size_t(nm)])),
+                            seg1_);
 #pragma omp barrier
 #pragma omp for schedule(static)
             for (std::int64_t m = 0; m < nm; ++m) {
@@ -631,7 +640,8 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                     }
                 }
 #pragma omp master
-                frame_.sum(std::span<double>(ex, 3 * std::size_t(at_[std::size_t(nm)])));
+                frame_.complete(std::span<double>(ex, 3 * std::size_t(at_[std::size_t(nm)])),
+                                seg3_);
 #pragma omp barrier
 #pragma omp for schedule(static)
                 for (std::int64_t m = 0; m < nm; ++m) {

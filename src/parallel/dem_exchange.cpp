@@ -278,7 +278,9 @@ void DemExchange::migrate(dem::System& s) {
     // The contact range is taken anew at each build (grains may have grown), and with it the
     // neighbour blocks (the same relation on every rank: block distances are symmetric).
     // With a coupling reach, the ghosts also cover the blocks a grain's stencil reaches.
-    const double range = std::max(2 * parallel::max(s.largest_radius()), reach_) + s.skin();
+    const double rmax = parallel::max(s.largest_radius());
+    const double range =
+        std::max({2 * rmax + beyond_two_, reach_, rmax + beyond_one_}) + s.skin();
     peers_ = blocks_.neighbours(rank_, range);
     const std::size_t np = peers_.size();
     auto peer_of = [&](int r) {
@@ -441,6 +443,76 @@ void DemExchange::copy_to_ghosts(const dem::System& s, std::span<double> values,
     for (std::size_t k = 0; k < np; ++k)
         if (!in[k].empty())
             std::memcpy(values.data() + ghost_begin_[k] * w, in[k].data(), in[k].size());
+}
+
+void DemExchange::sum_over_holders(const dem::System& s, std::span<double> values,
+                                   std::span<const std::int64_t> offsets) {
+    const std::size_t n = s.particles().size();
+    if (offsets.size() != n + 1 || offsets[0] != 0 ||
+        std::size_t(offsets[n]) != values.size())
+        throw std::logic_error(fmt::format(
+            "DEM exchange: {} offsets over {} values for {} grains (owned and ghosts)",
+            offsets.size(), values.size(), n));
+    {
+        std::vector<double> probe(n);  // the layout check of the fixed-stride exchanges
+        check_layout(s, probe, 1);
+    }
+    const std::size_t np = peers_.size();
+    auto seg = [&](std::size_t i) {
+        return std::pair(offsets[i], offsets[i + 1] - offsets[i]);
+    };
+    auto bytes_of = [&](auto first, auto count, auto index) {
+        std::size_t b = 0;
+        for (std::size_t q = first; q < first + count; ++q) b += std::size_t(seg(index(q)).second);
+        return b * sizeof(double);
+    };
+    // 1. Each ghost's segment to its owner, which adds them after its own.
+    std::vector<std::vector<std::byte>> out(np);
+    std::vector<std::size_t> sizes(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        const auto gi = [&](std::size_t q) { return q; };
+        const auto si = [&](std::size_t q) { return std::size_t(send_[k][q]); };
+        out[k].resize(bytes_of(ghost_begin_[k], ghost_count_[k], gi));
+        std::size_t at = 0;
+        for (std::size_t i = ghost_begin_[k]; i < ghost_begin_[k] + ghost_count_[k]; ++i) {
+            const auto [o, len] = seg(i);
+            std::memcpy(out[k].data() + at, values.data() + o, std::size_t(len) * sizeof(double));
+            at += std::size_t(len) * sizeof(double);
+        }
+        sizes[k] = bytes_of(0, send_[k].size(), si);
+    }
+    auto in = exchange_with(peers_, out, sizes);
+    for (std::size_t k = 0; k < np; ++k) {  // ascending ranks: a fixed order of the additions
+        std::size_t at = 0;
+        for (int i : send_[k]) {
+            const auto [o, len] = seg(std::size_t(i));
+            for (std::int64_t j = 0; j < len; ++j, at += sizeof(double)) {
+                double add;
+                std::memcpy(&add, in[k].data() + at, sizeof add);
+                values[std::size_t(o + j)] += add;
+            }
+        }
+    }
+    // 2. The totals back to every rank holding a copy.
+    for (std::size_t k = 0; k < np; ++k) {
+        out[k].assign(sizes[k], std::byte{0});
+        std::size_t at = 0;
+        for (int i : send_[k]) {
+            const auto [o, len] = seg(std::size_t(i));
+            std::memcpy(out[k].data() + at, values.data() + o, std::size_t(len) * sizeof(double));
+            at += std::size_t(len) * sizeof(double);
+        }
+        sizes[k] = bytes_of(ghost_begin_[k], ghost_count_[k], [](std::size_t q) { return q; });
+    }
+    in = exchange_with(peers_, out, sizes);
+    for (std::size_t k = 0; k < np; ++k) {
+        std::size_t at = 0;
+        for (std::size_t i = ghost_begin_[k]; i < ghost_begin_[k] + ghost_count_[k]; ++i) {
+            const auto [o, len] = seg(i);
+            std::memcpy(values.data() + o, in[k].data() + at, std::size_t(len) * sizeof(double));
+            at += std::size_t(len) * sizeof(double);
+        }
+    }
 }
 
 // ---- gathering on rank 0 -----------------------------------------------------------------

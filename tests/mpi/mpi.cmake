@@ -322,8 +322,24 @@ bridgelb_mpi_divided_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.tom
 # What divided grains do not support yet is refused, naming the option.
 bridgelb_mpi_refusal(divided_one_rank 1 ${MPI_DIR}/unresolved_settling.toml "--grains;divided"
   "--grains divided divides the grains between MPI ranks")
-bridgelb_mpi_refusal(divided_resolved 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml "--grains;divided"
-  "--grains divided: simulation.mode = \"resolved\" holds every grain on every rank")
+bridgelb_mpi_refusal(divided_resolved_checkpoints 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
+  "--grains;divided;--set;checkpoint.every_steps=50"
+  "--grains divided: the resolved mode writes no checkpoint of divided grains yet")
+bridgelb_mpi_refusal(divided_resolved_thermal 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
+  "--grains;divided;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
+  "--grains divided: the resolved mode's grains are not heated on divided ranks yet")
+# The resolved mode with divided grains: each rank holds the grains whose markers' stencils,
+# enclosed cells or lubrication gaps reach its block or its own grains (r_max + 3 dx; 2 r_max +
+# the lubrication range), the forcing's and the enclosed momentum's sums completed among the
+# ranks holding each grain (exact: each term is one rank's), the copies refreshed after each
+# step (the forcing reads their velocities), the enclosed momenta, the loads and the virtual
+# mass's memory following each grain by its id through the list builds' migrations. Against
+# one rank, the quickstart to 20 ms (the pill, 4 grains injected, lubrication, grains across the
+# cuts): within 1e-8 m (measured: equal to the CSV's digits to 2.5 ms, then the DEM's and the
+# lubrication's force sums in another order: 1.1e-9 m at 7.5 ms on 1x1x2).
+bridgelb_mpi_divided_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 1e-8 0.02
+  SETS simulation.end_time=0.02 output.vtk=false output.particles=false output.grains_csv=true
+       output.grains_csv_interval=0.0025 simulation.name=resolved_quickstart)
 # Restart with divided grains (tests/mpi/divided_restart.cmake): a checkpoint holds the owners'
 # grains gathered in id order with their springs and the coupler's memory of each (the file one
 # rank writes), and a restart on any rank count divides them anew. The settling box along

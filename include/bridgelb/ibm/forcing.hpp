@@ -80,7 +80,21 @@ struct BlockFrame {
     /// Element-wise sum over the blocks, in place, of arrays each element of which is nonzero on
     /// one block at most (collective, parallel::sum_disjoint: exact); empty on one block.
     std::function<void(std::span<double>)> sum;
+    /// Grains divided between the ranks (`--grains divided`): the bodies given to the calls are
+    /// the grains this rank holds (its own and its copies), and the sums go over the ranks
+    /// holding each body only: body b's values at [offsets[b], offsets[b + 1]) become the sum
+    /// of its values on those ranks (parallel::DemExchange::sum_over_holders; exact, as sum).
+    /// Empty: every rank holds every body, and `sum` completes the arrays.
+    std::function<void(std::span<double>, std::span<const std::int64_t>)> sum_bodies;
     bool decomposed() const { return bool(sum); }
+    /// Completes an array of per-body segments (offsets: nb + 1, segment b of body b) over the
+    /// ranks: by `sum_bodies` when the grains are divided, else by `sum`.
+    void complete(std::span<double> values, std::span<const std::int64_t> offsets) const {
+        if (sum_bodies)
+            sum_bodies(values, offsets);
+        else
+            sum(values);
+    }
     /// The slab of global cell c on axis a (c in [0, global[a])).
     int slab(int a, int c) const {
         const auto& k = cuts[std::size_t(a)];
@@ -149,6 +163,9 @@ public:
     };
     Gain gain() const;
     std::size_t markers() const { return mx_.size(); }
+    /// Bodies of the last apply(), and the markers of body b there.
+    std::size_t bodies() const { return body_first_.empty() ? 0 : body_first_.size() - 1; }
+    std::size_t body_markers(std::size_t b) const { return body_first_[b + 1] - body_first_[b]; }
     std::size_t stencil_cells() const { return std::size_t(ns_); }
     const ForcingTimings& timings() const { return timings_; }
     void reset_timings() { timings_ = {}; }
@@ -164,6 +181,7 @@ private:
     // the arrays completed over the blocks (straddling: one per stencil entry, else one).
     std::vector<std::uint8_t> straddles_;
     std::vector<std::int64_t> at_;
+    std::vector<std::int64_t> seg1_, seg3_;  // per body: its first term (×1, ×3 values)
     std::vector<double> exact_;
     std::vector<double> whole_w_;       // a straddling marker's normalised weights, every entry's
     std::vector<MarkerShell> shells_;   // one per body (rebuilt when the radius changes)

@@ -93,6 +93,10 @@ class DemExchange final : public dem::Exchange {
     /// reach (m): a grain is also a ghost on every block within reach (+ the skin) of its
     /// centre, not only within the contact range: the coupling's stencil of a coupled run.
     explicit DemExchange(DemBlocks blocks, double reach = 0);
+    /// Reaches that grow with the grains (they may expand): also every block within r_max +
+    /// `own` of a centre (a resolved grain's markers and their stencils) and within 2 r_max +
+    /// `pair` (a gap force acting beyond contact, such as lubrication), m.
+    void set_reach_beyond_radius(double own, double pair) { beyond_one_ = own, beyond_two_ = pair; }
     bool any(bool local) override;
     double min(double local) override;
     void max(std::span<double> values) override;
@@ -111,11 +115,18 @@ class DemExchange final : public dem::Exchange {
     void sum_to_owners(const dem::System& s, std::span<double> values, int stride);
     /// Each ghost's values become its owner's.
     void copy_to_ghosts(const dem::System& s, std::span<double> values, int stride);
+    /// Segments of different lengths a grain: grain i's values at [offsets[i], offsets[i+1])
+    /// (offsets: one per grain and one more; every rank holding a grain gives it a segment of
+    /// the same length). Each grain's segment becomes, on every rank holding it, the sum of its
+    /// segments on those ranks: the owner adds its copies' (ascending rank order after its own)
+    /// and sends the total back. Exact when each element is nonzero on one rank only.
+    void sum_over_holders(const dem::System& s, std::span<double> values,
+                          std::span<const std::int64_t> offsets);
 
   private:
     void check_layout(const dem::System& s, std::span<double> values, int stride) const;
     DemBlocks blocks_;
-    double reach_ = 0;
+    double reach_ = 0, beyond_one_ = 0, beyond_two_ = 0;
     int rank_ = 0;
     std::vector<int> peers_;                ///< neighbours at the last migration (ascending)
     std::vector<std::vector<int>> send_;    ///< per peer: owned grains it holds copies of

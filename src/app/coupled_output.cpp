@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 
 #include "bridgelb/core/error.hpp"
@@ -14,6 +15,7 @@
 #include "bridgelb/io/pvd.hpp"
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/parallel/comm.hpp"
+#include "bridgelb/parallel/decomposition.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
 #include "bridgelb/parallel/digest.hpp"
 #include "bridgelb/study/fields.hpp"
@@ -166,6 +168,43 @@ CoupledOutput::Grains CoupledOutput::gather() const {
     return g;
 }
 
+double CoupledOutput::pressure_drop() {
+    // Each rank takes the plane cells of its block; on ranks rank 0 gathers them (a plane, not
+    // the lattice) and sums them in the lattice's order, so every rank grid gives one rank's
+    // bits, and broadcasts the drop.
+    coupler_.fill_pressure(pressure_buf_, flags_buf_);
+    study::CellField field{s_.origin, conv_.dx(), s_.nx, s_.ny, s_.nz, pressure_buf_, flags_buf_};
+    if (const parallel::Decomposition* dec = coupler_.decomposition()) {
+        const auto b = dec->block(parallel::rank());
+        field.nx = b.n[0], field.ny = b.n[1], field.nz = b.n[2];
+        for (int a = 0; a < 3; ++a) {
+            field.first[std::size_t(a)] = b.lo[std::size_t(a)];
+            field.origin[a] += conv_.dx() * b.lo[std::size_t(a)];
+        }
+        field.lattice = dec->global();
+    }
+    const double h = conv_.dx() / 2;
+    auto mouth = study::slot_plane_cells(p_.frame, h, field),
+         outlet = study::slot_plane_cells(p_.frame, p_.frame.length - h, field);
+    if (parallel::size() == 1)
+        return study::mean_in_lattice_order(std::move(mouth)) -
+               study::mean_in_lattice_order(std::move(outlet));
+    auto gathered = [](const std::vector<study::PlaneCell>& mine) {
+        std::vector<study::PlaneCell> all;
+        for (const auto& part : parallel::gather_to_root(std::as_bytes(std::span(mine)))) {
+            const std::size_t at = all.size();
+            all.resize(at + part.size() / sizeof(study::PlaneCell));
+            std::memcpy(all.data() + at, part.data(), part.size());
+        }
+        return all;
+    };
+    auto all_mouth = gathered(mouth), all_outlet = gathered(outlet);
+    double dp[1] = {study::mean_in_lattice_order(std::move(all_mouth)) -
+                    study::mean_in_lattice_order(std::move(all_outlet))};
+    parallel::broadcast(dp);
+    return dp[0];
+}
+
 void CoupledOutput::monitor() {
     if (divided_) {
         present_ = parallel::sum(std::int64_t(dem_.owned_count()));
@@ -177,10 +216,7 @@ void CoupledOutput::monitor() {
     }
     study::LossSample ls;
     ls.t = st_.time, ls.q_out = st_.q_loss, ls.passed_volume = st_.cumulative_loss;
-    coupler_.fill_pressure(pressure_buf_, flags_buf_);
-    ls.dp = study::fracture_pressure_drop(
-        p_.frame,
-        study::CellField{s_.origin, conv_.dx(), s_.nx, s_.ny, s_.nz, pressure_buf_, flags_buf_});
+    ls.dp = pressure_drop();
     study::fill_grain_fields(ls, snap_, std::size_t(lost()));
     if (divided_) {  // rank 0's snapshot for every rank's monitor (the run's end criteria read it)
         double v[9] = {

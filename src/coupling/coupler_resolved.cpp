@@ -223,10 +223,9 @@ class ResolvedCoupler final : public Coupler {
     const parallel::Decomposition* decomposition() const override {
         return decomposed() ? &fs_.decomposition : nullptr;
     }
-    // On ranks (collective): every rank gets the whole lattice's.
     void fill_pressure(std::vector<double>& pressure,
                        std::vector<std::uint8_t>& flags) const override {
-        pressure_of_all(fs_, conv_, pressure, flags);
+        fill_pressure_and_flags(*fs_.fluid, conv_, pressure, flags);
     }
 
     void summarise(nlohmann::json& j) const override {

@@ -46,29 +46,6 @@ lbm::Health health_of(const FluidSetup& fs, double u_limit) {
     return {};
 }
 
-void pressure_of_all(const FluidSetup& fs, const units::Converter& conv,
-                     std::vector<double>& pressure, std::vector<std::uint8_t>& flags) {
-    if (!decomposed(fs)) return fill_pressure_and_flags(*fs.fluid, conv, pressure, flags);
-    std::vector<double> p;
-    std::vector<std::uint8_t> f;
-    fill_pressure_and_flags(*fs.fluid, conv, p, f);
-    const auto& g = fs.decomposition.global();
-    const auto& b = fs.block;
-    pressure.assign(std::size_t(g[0]) * g[1] * g[2], 0.0), flags.assign(pressure.size(), 0);
-    std::size_t k = 0;
-    for (int z = 0; z < b.n[2]; ++z)
-        for (int y = 0; y < b.n[1]; ++y)
-            for (int x = 0; x < b.n[0]; ++x, ++k) {
-                const std::size_t at =
-                    std::size_t(b.lo[0] + x) +
-                    std::size_t(g[0]) *
-                        (std::size_t(b.lo[1] + y) + std::size_t(g[1]) * std::size_t(b.lo[2] + z));
-                pressure[at] = p[k], flags[at] = f[k];
-            }
-    parallel::sum_disjoint(pressure);
-    parallel::or_each(flags);
-}
-
 std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3& origin, double dx,
                                                 const Vec3& x) {
     const auto& fl = *fs.fluid;

@@ -1,6 +1,7 @@
 // Plane means over the fracture cross-section (include/bridgelb/study/fields.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -67,6 +68,53 @@ TEST(StudyFields, RefusesMismatchedArrays) {
     f = b.field();
     f.dx = 0;
     EXPECT_THROW(slot_plane_mean(frame(), 0.05, f), InputError);
+}
+
+// A run on MPI ranks takes each block's plane cells and sums the gathered ones in the lattice's
+// order: the blocks of a 2 × 3 × 2 grid, in any order, give the whole field's bits.
+TEST(StudyFields, BlocksPlaneCellsGiveTheWholeFieldsMean) {
+    Box b;
+    for (std::size_t i = 0; i < b.value.size(); ++i) b.value[i] += 1e-3 * std::sin(double(i));
+    const SlotFrame f = frame();
+    const double whole = slot_plane_mean(f, 0.05, b.field());
+    const int cuts[3][4] = {{0, 4, 10, 0}, {0, 5, 13, 20}, {0, 3, 4, 0}};
+    const int parts[3] = {2, 3, 2};
+    std::vector<PlaneCell> gathered;
+    std::vector<double> value;
+    std::vector<std::uint8_t> flags;
+    for (int cz = parts[2] - 1; cz >= 0; --cz)  // the blocks in reverse order
+        for (int cy = parts[1] - 1; cy >= 0; --cy)
+            for (int cx = parts[0] - 1; cx >= 0; --cx) {
+                const int lo[3] = {cuts[0][cx], cuts[1][cy], cuts[2][cz]};
+                const int n[3] = {cuts[0][cx + 1] - lo[0], cuts[1][cy + 1] - lo[1],
+                                  cuts[2][cz + 1] - lo[2]};
+                value.clear(), flags.clear();
+                for (int z = 0; z < n[2]; ++z)
+                    for (int y = 0; y < n[1]; ++y)
+                        for (int x = 0; x < n[0]; ++x) {
+                            value.push_back(b.value[b.at(lo[0] + x, lo[1] + y, lo[2] + z)]);
+                            flags.push_back(b.flags[b.at(lo[0] + x, lo[1] + y, lo[2] + z)]);
+                        }
+                CellField blk{b.origin + b.dx * Vec3(lo[0], lo[1], lo[2]),
+                              b.dx,
+                              n[0],
+                              n[1],
+                              n[2],
+                              value,
+                              flags,
+                              {lo[0], lo[1], lo[2]},
+                              {b.nx, b.ny, b.nz}};
+                const auto mine = slot_plane_cells(f, 0.05, blk);
+                gathered.insert(gathered.end(), mine.begin(), mine.end());
+            }
+    EXPECT_EQ(gathered.size(), 12u);  // six columns, two z layers
+    std::vector<std::int64_t> at, whole_at;
+    for (const auto& c : gathered) at.push_back(c.at);
+    for (const auto& c : slot_plane_cells(f, 0.05, b.field())) whole_at.push_back(c.at);
+    std::sort(at.begin(), at.end());
+    EXPECT_EQ(at, whole_at);  // each cell by its index in the whole lattice
+    EXPECT_EQ(mean_in_lattice_order(gathered), whole);
+    EXPECT_NEAR(whole, 2.15, 1e-3);
 }
 
 // A tapered slot (aperture 0.4 at the mouth, 0.2 at the outlet, linear): the cross-section is

@@ -68,6 +68,9 @@ class CoupledOutput {
     double q_ratio() const { return last_ratio_; }
 
   private:
+    /// The study's pressure drop across the fracture (study::fracture_pressure_drop) from each
+    /// rank's block. Collective on ranks.
+    double pressure_drop();
     const coupling::Heat* heat_ = nullptr;
     bool divided_ = false;
     long long present_ = 0;              // grains in the run (all ranks'), as of the last monitor()

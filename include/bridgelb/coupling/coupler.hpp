@@ -181,7 +181,8 @@ class Coupler {
     /// apparent viscosity where local) and flags; the driver sets geometry and metadata.
     virtual void fill_frame(const dem::System& dem, io::ImageData& img) const = 0;
     /// Pressure (Pa, the dynamic pressure the fluid solves for) and flags (≠ 0: solid) of every
-    /// cell, laid out as lbm::Fluid::fill_density: the study's pressure drop across the fracture.
+    /// cell of this rank's block (decomposition(); the whole lattice on one rank), laid out as
+    /// lbm::Fluid::fill_density: the study's pressure drop across the fracture.
     virtual void fill_pressure(std::vector<double>& pressure,
                                std::vector<std::uint8_t>& flags) const = 0;
     /// The blocks of the coupler's fluid over MPI ranks (null: the whole lattice on this rank):

@@ -32,11 +32,6 @@ double outflow_through(const FluidSetup& fs, const units::Converter& conv, int f
 /// answer on every rank. Collective on ranks.
 lbm::Health health_of(const FluidSetup& fs, double u_limit);
 
-/// Pressure and flags of the whole lattice on every rank (each block placed by its rank: an
-/// exact sum and an or, every cell being one rank's). Collective on ranks.
-void pressure_of_all(const FluidSetup& fs, const units::Converter& conv,
-                     std::vector<double>& pressure, std::vector<std::uint8_t>& flags);
-
 /// This block's fluid cell holding the point x (m; origin: the lattice's first corner), none
 /// when the point lies on another block, outside the box or in a solid cell.
 std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3& origin, double dx,

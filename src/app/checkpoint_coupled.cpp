@@ -95,47 +95,41 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
                                      const ResumablePvd& pvd, const coupling::Heat* heat,
                                      bool divided_grains) {
     // On MPI ranks every rank holds the same loop state and monitors, and the same grains
-    // unless they are divided (then gathered here); the coupler's lattice and its grains'
-    // memory are gathered on rank 0 (collective), which writes the file one rank writes.
-    const bool root = parallel::rank() == 0;
+    // unless they are divided (then gathered here); the coupler's memory is gathered likewise
+    // (collective). Rank 0 writes these, then every rank in turn its block of the lattice and
+    // of the temperature, so the file is the one a single rank writes.
     dem::SystemState grains;
     if (divided_grains) grains = parallel::gather_state(dem);
     auto coupler_state = coupler.state_for_checkpoint();
-    // The temperature's blocks likewise (a decomposed lattice's heat saves the gathered cells).
-    const parallel::Decomposition* dec = coupler.decomposition();
-    std::vector<double> heat_cells;
-    if (heat && dec) {
-        const auto mine = heat->block_cells();
-        heat_cells = parallel::gather_blocks(*dec, std::span<const double>(mine), lbm::d3q7::Q);
-    }
     // The clamp counts are each rank's cells': the file holds their sum.
     const long long clamped_low = (long long)parallel::sum(std::int64_t(st.clamped_low)),
                     clamped_high = (long long)parallel::sum(std::int64_t(st.clamped_high));
-    std::string path;
-    if (root) {
-        auto d = ck.driver_state(st.step, st.time);
+    auto d = ck.driver_state(st.step, st.time);
+    if (parallel::rank() == 0) {  // the driver part is rank 0's (it keeps the .pvd series)
         auto loop = to_json(st);
         loop["clamped_low"] = clamped_low, loop["clamped_high"] = clamped_high;
         nlohmann::json m{{"loop", loop}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
         if (st.loss) m["loss_samples"] = loss_samples(*st.loss);
         d.monitors_json = m.dump();
         save_injectors(st.injectors, d, d.monitors_json);
-        path = ck.write(d, [&](io::CheckpointWriter& w) {
+    }
+    return ck.write(
+        d,
+        [&](io::CheckpointWriter& w) {
             auto g = w.part("dem");
             io::save_dem(g, divided_grains ? grains : dem.export_state());
             auto cg = w.part("coupling");
             coupler_state(cg);
+            if (heat) w.part("thermal");
+        },
+        [&](io::h5::Location& file) {
+            auto cg = file.group("coupling");
+            coupler.save_block(cg);
             if (heat) {
-                auto tg = w.part("thermal");
-                if (dec)
-                    heat->save(tg, heat_cells);
-                else
-                    heat->save(tg);
+                auto tg = file.group("thermal");
+                heat->save(tg);
             }
         });
-    }
-    if (parallel::size() > 1) parallel::barrier();  // the file exists before any rank goes on
-    return path;
 }
 
 void restore_coupled_run(const Checkpointing& ck, dem::System& dem, coupling::Coupler& coupler,

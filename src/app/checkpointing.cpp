@@ -9,11 +9,14 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "bridgelb/core/error.hpp"
+#include "bridgelb/io/hdf5.hpp"
 #include "bridgelb/io/pvd.hpp"
+#include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/version.hpp"
 
 namespace bridgelb::app {
@@ -205,22 +208,52 @@ io::DriverState Checkpointing::driver_state(long long step, double time_s) const
 
 std::string Checkpointing::write(const io::DriverState& d,
                                  const std::function<void(io::CheckpointWriter&)>& parts) {
-    std::error_code ec;
-    std::filesystem::create_directories(folder_, ec);
-    if (ec)
-        throw RunError(
-            fmt::format("cannot create the checkpoint folder '{}' ({}): set checkpoint.folder to a "
-                        "writable folder",
-                        folder_, ec.message()));
-    io::CheckpointWriter w(io::checkpoint_path(folder_, name_, d.step), mode_);
-    {
-        auto g = w.part("driver");
+    return write(d, parts, {});
+}
+
+std::string Checkpointing::write(const io::DriverState& d,
+                                 const std::function<void(io::CheckpointWriter&)>& parts,
+                                 const std::function<void(io::h5::Location&)>& blocks) {
+    const int me = blocks ? parallel::rank() : 0, ranks = blocks ? parallel::size() : 1;
+    std::unique_ptr<io::CheckpointWriter> w;
+    if (me == 0) {
+        std::error_code ec;
+        std::filesystem::create_directories(folder_, ec);
+        if (ec)
+            throw RunError(fmt::format(
+                "cannot create the checkpoint folder '{}' ({}): set checkpoint.folder to a "
+                "writable folder",
+                folder_, ec.message()));
+        w = std::make_unique<io::CheckpointWriter>(io::checkpoint_path(folder_, name_, d.step),
+                                                   mode_);
+        auto g = w->part("driver");
         io::save_driver(g, d);
+        parts(*w);
+        if (blocks) blocks(w->root());
     }
-    parts(w);
-    w.commit();
-    io::prune_checkpoints(folder_, name_, keep_);
-    return w.path();
+    // The other ranks in turn, each opening the file while no other process has it open.
+    if (ranks > 1) {
+        const std::string tmp = io::checkpoint_path(folder_, name_, d.step) + ".tmp";  // w's
+        if (me == 0) w->suspend();
+        for (int r = 1; r < ranks; ++r) {
+            parallel::barrier();
+            if (me == r) {
+                auto f = io::h5::File::open_for_update(tmp);
+                blocks(f);
+                f.close();
+            }
+        }
+        parallel::barrier();
+        if (me == 0) w->resume();
+    }
+    std::string path;
+    if (me == 0) {
+        w->commit();
+        io::prune_checkpoints(folder_, name_, keep_);
+        path = w->path();
+    }
+    if (ranks > 1) parallel::barrier();  // the file is in place before any rank goes on
+    return path;
 }
 
 int Checkpointing::stopped(int sig, long long step, double time_s, const std::string& path) const {

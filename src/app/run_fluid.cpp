@@ -16,7 +16,6 @@
 #include "bridgelb/app/checkpointing.hpp"
 #include "bridgelb/app/progress.hpp"
 #include "bridgelb/core/error.hpp"
-#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/io/pvd.hpp"
@@ -114,7 +113,7 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
     nlohmann::json frames = nlohmann::json::array();  // the .pvd entries so far: [t, file]
     if (ck.restarting()) {
         // A checkpoint holds the whole lattice per cell, whatever rank count wrote it: each
-        // rank takes its block.
+        // rank reads its block.
         io::load_fluid(ck.restart().part("fluid"), fl, {s.nx, s.ny, s.nz}, blk.lo);
         if (heat) heat->load(ck.restart().part("thermal"));
         const auto& d = ck.restart_driver();
@@ -193,7 +192,8 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
         if (root) pvd->add(step * conv.dt(), file);
         frames.push_back({step * conv.dt(), file});
     };
-    // Collective on several ranks: the blocks are gathered on rank 0, which writes the file a
+    // Collective on several ranks: rank 0 writes the driver part, then each rank in turn its
+    // block of the lattice (and of the temperature) into the one file, which is the file a
     // single rank writes (the other ranks return an empty path).
     auto checkpoint = [&](long long step) {
         auto d = ck.driver_state(step, step * conv.dt());
@@ -203,35 +203,20 @@ int run_fluid(const config::Case& c, const coupling::LatticeSetup& s, const unit
                                          {"clamped_high", parallel::sum(std::int64_t(clamped_high))},
                                          {"frames", frames}}
                               .dump();
-        if (nranks == 1)
-            return ck.write(d, [&](io::CheckpointWriter& w) {
-                auto g = w.part("fluid");
-                io::save_fluid(g, fl);
+        return ck.write(
+            d,
+            [&](io::CheckpointWriter& w) {
+                w.part("fluid");
+                if (heat) w.part("thermal");
+            },
+            [&](io::h5::Location& file) {
+                auto g = file.group("fluid");
+                io::save_fluid(g, fl, {s.nx, s.ny, s.nz}, blk.lo);
                 if (heat) {
-                    auto t = w.part("thermal");
+                    auto t = file.group("thermal");
                     heat->save(t);
                 }
             });
-        const auto mine = io::fluid_cells(fl);
-        std::vector<double> heat_cells;
-        if (heat) {
-            const auto block_cells = heat->block_cells();
-            heat_cells =
-                parallel::gather_blocks(dec, std::span<const double>(block_cells), lbm::d3q7::Q);
-        }
-        const auto all = coupling::gather_fluid_cells(dec, mine);
-        std::string path;
-        if (root)
-            path = ck.write(d, [&](io::CheckpointWriter& w) {
-                auto g = w.part("fluid");
-                io::save_fluid_cells(g, all);
-                if (heat) {
-                    auto t = w.part("thermal");
-                    heat->save(t, heat_cells);
-                }
-            });
-        parallel::barrier();
-        return path;
     };
     auto monitor = [&](long long step) {
         std::string row = fmt::format("{},{:.9g}", step, step * conv.dt());

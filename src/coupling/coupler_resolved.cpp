@@ -21,7 +21,6 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/decomposed_fluid.hpp"
-#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/ibm/hydrodynamic_radius.hpp"
@@ -392,29 +391,27 @@ class ResolvedCoupler final : public Coupler {
     // Checkpoints: the fluid (with the IB force field it last stepped with), the enclosed-fluid
     // momenta of the previous step (the internal-momentum term differences them), mass0.
     bool can_checkpoint() const override { return true; }
-    void save_state(io::h5::Location& g) const override {
-        write_state(g, io::fluid_cells(*fs_.fluid));
-    }
-    // On ranks: the lattice's blocks gathered on rank 0, so the file is the one a single rank
-    // writes (the enclosed momenta are every rank's alike).
+    // The enclosed momenta are every rank's alike (replicated grains; divided grains refuse
+    // checkpoints in this mode).
     std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
-        if (!decomposed()) return Coupler::state_for_checkpoint();
-        auto cells = std::make_shared<io::FluidCells<double>>(
-            gather_fluid_cells(fs_.decomposition, io::fluid_cells(*fs_.fluid)));
-        return [this, cells](io::h5::Location& g) { write_state(g, *cells); };
-    }
-    void write_state(io::h5::Location& g, const io::FluidCells<double>& cells) const {
-        auto fluid = g.create_group("fluid");
-        io::save_fluid_cells(fluid, cells);
-        auto flat = [](const std::vector<ibm::V3>& v) {
-            std::vector<double> out;
-            for (auto& a : v) out.insert(out.end(), a.begin(), a.end());
-            return out;
+        return [this](io::h5::Location& g) {
+            auto flat = [](const std::vector<ibm::V3>& v) {
+                std::vector<double> out;
+                for (auto& a : v) out.insert(out.end(), a.begin(), a.end());
+                return out;
+            };
+            g.write("enclosed_momentum", std::span<const double>(flat(cp_.enclosed_momentum())));
+            g.write("enclosed_angular_momentum",
+                    std::span<const double>(flat(cp_.enclosed_angular_momentum())));
+            g.write("mass0", std::span<const double>(&mass0_, 1));
         };
-        g.write("enclosed_momentum", std::span<const double>(flat(cp_.enclosed_momentum())));
-        g.write("enclosed_angular_momentum",
-                std::span<const double>(flat(cp_.enclosed_angular_momentum())));
-        g.write("mass0", std::span<const double>(&mass0_, 1));
+    }
+    void save_block(io::h5::Location& g) const override {
+        auto fluid = g.has("fluid") ? g.group("fluid") : g.create_group("fluid");
+        if (decomposed())
+            io::save_fluid(fluid, *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
+        else
+            io::save_fluid(fluid, *fs_.fluid);
     }
     void load_state(const io::h5::Location& g) override {
         if (decomposed())

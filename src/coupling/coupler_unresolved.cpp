@@ -11,7 +11,6 @@
 
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/decomposed_fluid.hpp"
-#include "bridgelb/coupling/fluid_checkpoint.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
@@ -253,25 +252,23 @@ class UnresolvedCoupler final : public Coupler {
     // grains reads it between steps.
     bool can_checkpoint() const override { return true; }
 
-    void save_state(io::h5::Location& g) const override {
-        write_state(g, io::fluid_cells(*fs_.fluid), clamped_total_, {vprev_, fprev_, have_prev_});
-    }
-
-    // On ranks: the lattice's blocks gathered on rank 0 and the clamp counts summed, so the
-    // file is the one a single rank writes. The grains' memory is every rank's alike, or with
-    // divided grains each owner's, gathered in id order (the order of the gathered grains).
+    // The clamp counts summed over the ranks, so the group is the one a single rank writes.
+    // The grains' memory is every rank's alike, or with divided grains each owner's, gathered
+    // in id order (the order of the gathered grains).
     std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
-        if (!decomposed()) return Coupler::state_for_checkpoint();
-        auto cells = std::make_shared<io::FluidCells<double>>(
-            gather_fluid_cells(fs_.decomposition, io::fluid_cells(*fs_.fluid)));
         const std::array<long long, 2> clamped{
             (long long)parallel::sum(std::int64_t(clamped_total_[0])),
             (long long)parallel::sum(std::int64_t(clamped_total_[1]))};
         auto memory = std::make_shared<GrainMemory>(
             divided_ ? gathered_memory() : GrainMemory{vprev_, fprev_, have_prev_});
-        return [this, cells, clamped, memory](io::h5::Location& g) {
-            write_state(g, *cells, clamped, *memory);
-        };
+        return [this, clamped, memory](io::h5::Location& g) { write_state(g, clamped, *memory); };
+    }
+    void save_block(io::h5::Location& g) const override {
+        auto fluid = g.has("fluid") ? g.group("fluid") : g.create_group("fluid");
+        if (decomposed())
+            io::save_fluid(fluid, *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
+        else
+            io::save_fluid(fluid, *fs_.fluid);
     }
 
     void load_state(const io::h5::Location& g) override {
@@ -356,10 +353,8 @@ class UnresolvedCoupler final : public Coupler {
         return m;
     }
 
-    void write_state(io::h5::Location& g, const io::FluidCells<double>& cells,
-                     const std::array<long long, 2>& clamped, const GrainMemory& memory) const {
-        auto f = g.create_group("fluid");
-        io::save_fluid_cells(f, cells);
+    void write_state(io::h5::Location& g, const std::array<long long, 2>& clamped,
+                     const GrainMemory& memory) const {
         g.write("velocity_last_step", std::span<const double>(flatten(memory.v)));
         g.write("force_last_step", std::span<const double>(flatten(memory.f)));
         const std::uint8_t hp = memory.valid;

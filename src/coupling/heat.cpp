@@ -596,28 +596,32 @@ std::vector<double> Heat::block_cells() const {
     return out;
 }
 
-void Heat::save(io::h5::Location& g) const {
-    if (decomposed_)
-        throw RunError("Heat::save: a block of a decomposed lattice saves the gathered cells");
-    save(g, block_cells());
+io::h5::CellBox Heat::box() const {
+    io::h5::CellBox b;
+    const lbm::Grid& g = th_.grid();
+    const std::array<int, 3> n{g.nx, g.ny, g.nz};
+    for (std::size_t a = 0; a < 3; ++a) b.lattice[a] = global_[a], b.lo[a] = lo_[a], b.n[a] = n[a];
+    b.per_cell = lbm::d3q7::Q;
+    return b;
 }
 
-void Heat::save(io::h5::Location& g, std::span<const double> all_cells) const {
-    const std::int64_t shape[4] = {global_[0], global_[1], global_[2], lbm::d3q7::Q};
-    if (std::int64_t(all_cells.size()) != shape[0] * shape[1] * shape[2] * shape[3])
-        throw RunError(fmt::format("Heat::save: {} values for a {}×{}×{} lattice", all_cells.size(),
-                                   shape[0], shape[1], shape[2]));
-    g.write("shape", std::span<const std::int64_t>(shape, 4));
-    const std::int64_t steps = th_.steps_taken();
-    g.write("steps_taken", std::span<const std::int64_t>(&steps, 1));
-    g.write("reference_temperature", std::span<const double>(&reference_, 1));
-    g.write("cell_populations", all_cells);
-    std::vector<std::int64_t> ids;
-    std::vector<double> tx;
-    for (const auto& a : activations_)
-        ids.push_back(a.id), tx.insert(tx.end(), {a.time, a.x.x(), a.x.y(), a.x.z()});
-    g.write("activation_id", std::span<const std::int64_t>(ids));
-    g.write("activation_time_xyz", std::span<const double>(tx));
+void Heat::save(io::h5::Location& g) const {
+    // The first block (rank 0's) describes the lattice and the activations (every rank's alike).
+    if (!g.has("shape")) {
+        const std::int64_t shape[4] = {global_[0], global_[1], global_[2], lbm::d3q7::Q};
+        g.write("shape", std::span<const std::int64_t>(shape, 4));
+        const std::int64_t steps = th_.steps_taken();
+        g.write("steps_taken", std::span<const std::int64_t>(&steps, 1));
+        g.write("reference_temperature", std::span<const double>(&reference_, 1));
+        std::vector<std::int64_t> ids;
+        std::vector<double> tx;
+        for (const auto& a : activations_)
+            ids.push_back(a.id), tx.insert(tx.end(), {a.time, a.x.x(), a.x.y(), a.x.z()});
+        g.write("activation_id", std::span<const std::int64_t>(ids));
+        g.write("activation_time_xyz", std::span<const double>(tx));
+    }
+    const auto mine = block_cells();
+    g.write_box("cell_populations", box(), std::span<const double>(mine));
 }
 
 void Heat::load(const io::h5::Location& g) {
@@ -639,24 +643,17 @@ void Heat::load(const io::h5::Location& g) {
     th_.set_steps_taken(g.read<std::int64_t>("steps_taken").at(0));
     auto raw = th_.raw_populations();
     if (g.has("cell_populations")) {
-        const auto all = g.read<double>("cell_populations");
+        // Only this block's slabs (any rank count wrote the file).
+        const auto mine = g.read_box<double>("cell_populations", box());
         constexpr int Q = lbm::d3q7::Q;
         const lbm::Grid& gr = th_.grid();
-        if (std::int64_t(all.size()) != shape[0] * shape[1] * shape[2] * Q)
-            throw InputError(fmt::format(
-                "--restart: the checkpoint's thermal lattice holds {} values, its shape {}",
-                all.size(), shape[0] * shape[1] * shape[2] * Q));
+        std::size_t l = 0;
         for (int z = 0; z < gr.nz; ++z)
             for (int y = 0; y < gr.ny; ++y)
-                for (int x = 0; x < gr.nx; ++x) {
-                    const std::size_t l = std::size_t(lo_[0] + x) +
-                                          std::size_t(global_[0]) *
-                                              (std::size_t(lo_[1] + y) +
-                                               std::size_t(global_[1]) * std::size_t(lo_[2] + z));
+                for (int x = 0; x < gr.nx; ++x, ++l)
                     for (int q = 0; q < Q; ++q)
                         raw[std::size_t(th_.slot(q, gr.index(x, y, z)))] =
-                            all[l * Q + std::size_t(q)];
-                }
+                            mine[l * Q + std::size_t(q)];
     } else {
         // Checkpoints before the per-cell form hold the padded array of one lattice.
         const auto pops = g.read<double>("populations");

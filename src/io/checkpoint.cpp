@@ -204,28 +204,56 @@ void restore_fluid_cells(const FluidCells<Real>& c, const std::array<int, 3>& of
     }
 }
 
+namespace {
+h5::CellBox box_of(const std::array<int, 3>& lattice, const std::array<int, 3>& lo,
+                   const std::array<int, 3>& n, int per_cell) {
+    h5::CellBox b;
+    for (std::size_t a = 0; a < 3; ++a) b.lattice[a] = lattice[a], b.lo[a] = lo[a], b.n[a] = n[a];
+    b.per_cell = per_cell;
+    return b;
+}
+}  // namespace
+
 template <class Real>
-void save_fluid_cells(h5::Location& g, const FluidCells<Real>& c) {
-    const std::vector<std::int64_t> shape{c.n[0], c.n[1], c.n[2], lbm::d3q19::Q,
-                                          std::int64_t(sizeof(Real))};
-    g.write("shape", std::span<const std::int64_t>(shape));
-    put_one<std::int64_t>(g, "steps_taken", c.steps);
+void save_fluid(h5::Location& g, const lbm::Fluid<Real>& fl, std::array<int, 3> global,
+                std::array<int, 3> offset) {
+    const std::array<int, 3> n{fl.nx(), fl.ny(), fl.nz()};
+    if (global == std::array<int, 3>{0, 0, 0}) global = n;
+    const FluidCells<Real> c = fluid_cells(fl);
+    // The first block (rank 0's) describes the lattice; the others add their slabs.
+    const bool first = !g.has("shape");
+    if (first) {
+        const std::vector<std::int64_t> shape{global[0], global[1], global[2], lbm::d3q19::Q,
+                                              std::int64_t(sizeof(Real))};
+        g.write("shape", std::span<const std::int64_t>(shape));
+        put_one<std::int64_t>(g, "steps_taken", c.steps);
+    }
+    auto put = [&](const char* name, const auto& v, int per_cell) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        if (!v.empty())
+            g.write_box(name, box_of(global, offset, n, per_cell), std::span<const T>(v));
+        else if (first)
+            g.write(name, std::span<const T>(v));  // the field is off: an empty dataset
+    };
     // Per interior cell, f*_q as stored ([cell][q], x fastest): no ghost, padding or parity.
-    g.write("cell_populations", std::span<const Real>(c.populations));
+    put("cell_populations", c.populations, lbm::d3q19::Q);
     // The local ν each cell relaxes with at the next step (a local viscosity policy).
-    g.write("local_viscosity", std::span<const double>(c.viscosity));
+    put("local_viscosity", c.viscosity, 1);
     // The per-cell force of a coupling enters the half-force-corrected velocity that the next
     // step's forcing interpolates, so it is state too (empty when disabled).
-    g.write("force_field", std::span<const double>(c.force));
+    put("force_field", c.force, 3);
     if (c.porous()) {
-        g.write("void_fraction", std::span<const double>(c.void_fraction));
-        g.write("drag_coefficient", std::span<const double>(c.drag_coefficient));
-        g.write("porous_velocity", std::span<const double>(c.porous_velocity));
+        put("void_fraction", c.void_fraction, 1);
+        put("drag_coefficient", c.drag_coefficient, 1);
+        put("porous_velocity", c.porous_velocity, 3);
     }
 }
 
 template <class Real>
-FluidCells<Real> load_fluid_cells(const h5::Location& g) {
+void load_fluid(const h5::Location& g, lbm::Fluid<Real>& fl, std::array<int, 3> global,
+                std::array<int, 3> offset) {
+    const std::array<int, 3> n{fl.nx(), fl.ny(), fl.nz()};
+    if (global == std::array<int, 3>{0, 0, 0}) global = n;
     if (!g.has("cell_populations"))
         throw InputError(fmt::format(
             "{}: /fluid has no cell_populations: the checkpoint was written by an older bridgelb "
@@ -241,43 +269,31 @@ FluidCells<Real> load_fluid_cells(const h5::Location& g) {
             "{}: the checkpoint's populations are {}-byte values but this run stores {}-byte ones: "
             "restart with the lattice precision that wrote it",
             g.file_name(), shape[4], sizeof(Real)));
-    FluidCells<Real> c;
-    c.n = {int(shape[0]), int(shape[1]), int(shape[2])};
-    c.steps = one_int(g, "steps_taken");
-    const std::size_t cells = std::size_t(c.n[0]) * c.n[1] * c.n[2];
-    if (g.size_of("cell_populations") != cells * lbm::d3q19::Q)
-        throw InputError(fmt::format(
-            "{}: /fluid/cell_populations holds {} values, {} need {}: the file is damaged",
-            g.file_name(), g.size_of("cell_populations"), show_shape(shape),
-            cells * lbm::d3q19::Q));
-    c.populations = g.read<Real>("cell_populations");
-    c.viscosity = g.read<double>("local_viscosity");
-    if (g.has("force_field")) c.force = g.read<double>("force_field");
-    if (g.has("void_fraction")) {
-        c.void_fraction = g.read<double>("void_fraction");
-        c.drag_coefficient = g.read<double>("drag_coefficient");
-        c.porous_velocity = g.read<double>("porous_velocity");
-    }
-    return c;
-}
-
-template <class Real>
-void save_fluid(h5::Location& g, const lbm::Fluid<Real>& fl) {
-    save_fluid_cells(g, fluid_cells(fl));
-}
-
-template <class Real>
-void load_fluid(const h5::Location& g, lbm::Fluid<Real>& fl, std::array<int, 3> global,
-                std::array<int, 3> offset) {
-    if (global == std::array<int, 3>{0, 0, 0}) global = {fl.nx(), fl.ny(), fl.nz()};
-    const auto c = load_fluid_cells<Real>(g);
-    if (c.n != global)
+    const std::array<int, 3> stored{int(shape[0]), int(shape[1]), int(shape[2])};
+    if (stored != global)
         throw InputError(fmt::format(
             "{}: the checkpoint's lattice is {}×{}×{} cells but this case gives {}×{}×{}: the "
             "lattice keys (lattice.dx, lattice.cells_across, geometry) differ; restart with the "
             "case that wrote it, or start afresh without --restart",
-            g.file_name(), c.n[0], c.n[1], c.n[2], global[0], global[1], global[2]));
-    restore_fluid_cells(c, offset, fl, g.file_name());
+            g.file_name(), stored[0], stored[1], stored[2], global[0], global[1], global[2]));
+    // Only this block's slabs are read: no rank holds the whole lattice.
+    FluidCells<Real> c;
+    c.n = n;
+    c.steps = one_int(g, "steps_taken");
+    auto get = [&](const char* name, auto& v, int per_cell) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        if (g.size_of(name) == 0) return v.clear();
+        v = g.template read_box<T>(name, box_of(global, offset, n, per_cell));
+    };
+    get("cell_populations", c.populations, lbm::d3q19::Q);
+    get("local_viscosity", c.viscosity, 1);
+    if (g.has("force_field")) get("force_field", c.force, 3);
+    if (g.has("void_fraction")) {
+        get("void_fraction", c.void_fraction, 1);
+        get("drag_coefficient", c.drag_coefficient, 1);
+        get("porous_velocity", c.porous_velocity, 3);
+    }
+    restore_fluid_cells(c, {0, 0, 0}, fl, g.file_name());
 }
 
 template FluidCells<double> fluid_cells<double>(const lbm::Fluid<double>&);
@@ -286,12 +302,10 @@ template void restore_fluid_cells<double>(const FluidCells<double>&, const std::
                                           lbm::Fluid<double>&, const std::string&);
 template void restore_fluid_cells<float>(const FluidCells<float>&, const std::array<int, 3>&,
                                          lbm::Fluid<float>&, const std::string&);
-template void save_fluid_cells<double>(h5::Location&, const FluidCells<double>&);
-template void save_fluid_cells<float>(h5::Location&, const FluidCells<float>&);
-template FluidCells<double> load_fluid_cells<double>(const h5::Location&);
-template FluidCells<float> load_fluid_cells<float>(const h5::Location&);
-template void save_fluid<double>(h5::Location&, const lbm::Fluid<double>&);
-template void save_fluid<float>(h5::Location&, const lbm::Fluid<float>&);
+template void save_fluid<double>(h5::Location&, const lbm::Fluid<double>&, std::array<int, 3>,
+                                 std::array<int, 3>);
+template void save_fluid<float>(h5::Location&, const lbm::Fluid<float>&, std::array<int, 3>,
+                                std::array<int, 3>);
 template void load_fluid<double>(const h5::Location&, lbm::Fluid<double>&, std::array<int, 3>,
                                  std::array<int, 3>);
 template void load_fluid<float>(const h5::Location&, lbm::Fluid<float>&, std::array<int, 3>,
@@ -376,6 +390,15 @@ CheckpointWriter::~CheckpointWriter() {
     file_.reset();
     std::error_code ec;
     fs::remove(tmp_, ec);
+}
+
+void CheckpointWriter::suspend() {
+    file_->close();
+    file_.reset();
+}
+
+void CheckpointWriter::resume() {
+    file_ = std::make_unique<h5::File>(h5::File::open_for_update(tmp_));
 }
 
 void CheckpointWriter::commit() {

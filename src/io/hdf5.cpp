@@ -74,6 +74,63 @@ void write_dataset(hid_t loc, const std::string& where, const std::string& name,
         throw RunError("HDF5: cannot write dataset " + where + " (disk full?)");
 }
 
+// The box's values lie in the dataset as one regular pattern per z layer: n[1] runs of
+// n[0]·per_cell values, lattice[0]·per_cell apart. Selects layer z of the box in `space`.
+void select_layer(hid_t space, const CellBox& b, std::int64_t z) {
+    const std::int64_t P = b.per_cell;
+    const hsize_t start[1] = {
+        hsize_t(((b.lo[2] + z) * b.lattice[1] + b.lo[1]) * b.lattice[0] * P + b.lo[0] * P)};
+    const hsize_t stride[1] = {hsize_t(b.lattice[0] * P)}, count[1] = {hsize_t(b.n[1])},
+                  block[1] = {hsize_t(b.n[0] * P)};
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, start, stride, count, block);
+}
+
+bool box_inside(const CellBox& b) {
+    for (int a = 0; a < 3; ++a)
+        if (b.lo[std::size_t(a)] < 0 || b.n[std::size_t(a)] < 0 ||
+            b.lo[std::size_t(a)] + b.n[std::size_t(a)] > b.lattice[std::size_t(a)])
+            return false;
+    return b.per_cell > 0;
+}
+
+template <class T>
+void write_box_dataset(hid_t loc, const std::string& where, const std::string& name,
+                       const CellBox& b, std::span<const T> v) {
+    if (!box_inside(b) || std::int64_t(v.size()) != b.box_values())
+        throw RunError(fmt::format("HDF5: {} values for a box of {}×{}×{} cells × {} in {}",
+                                   v.size(), b.n[0], b.n[1], b.n[2], b.per_cell, where));
+    Handle d;
+    if (H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0) {
+        d = Handle(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), Handle::Kind::dataset);
+    } else {
+        const hsize_t dims[1] = {hsize_t(b.lattice_values())};
+        Handle space(H5Screate_simple(1, dims, nullptr), Handle::Kind::dataspace);
+        // The other boxes fill the rest: no fill values written first.
+        Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::plist);
+        H5Pset_fill_time(plist.id(), H5D_FILL_TIME_NEVER);
+        d = Handle(H5Dcreate2(loc, name.c_str(), TypeOf<T>::file(), space.id(), H5P_DEFAULT,
+                              plist.id(), H5P_DEFAULT),
+                   Handle::Kind::dataset);
+    }
+    if (!d.valid())
+        throw RunError("HDF5: cannot create or open dataset " + where +
+                       " (disk full or read-only folder?)");
+    Handle file_space(H5Dget_space(d.id()), Handle::Kind::dataspace);
+    hsize_t dims = 0;
+    H5Sget_simple_extent_dims(file_space.id(), &dims, nullptr);
+    if (std::int64_t(dims) != b.lattice_values())
+        throw RunError(fmt::format("HDF5: {} holds {} values, its lattice {}", where, dims,
+                                   b.lattice_values()));
+    const hsize_t layer[1] = {hsize_t(b.n[0] * b.n[1] * b.per_cell)};
+    Handle mem(H5Screate_simple(1, layer, nullptr), Handle::Kind::dataspace);
+    for (std::int64_t z = 0; z < b.n[2] && layer[0] > 0; ++z) {
+        select_layer(file_space.id(), b, z);
+        if (H5Dwrite(d.id(), TypeOf<T>::mem(), mem.id(), file_space.id(), H5P_DEFAULT,
+                     v.data() + z * std::int64_t(layer[0])) < 0)
+            throw RunError("HDF5: cannot write dataset " + where + " (disk full?)");
+    }
+}
+
 herr_t collect_link(hid_t, const char* name, const H5L_info_t*, void* out) {
     static_cast<std::vector<std::string>*>(out)->emplace_back(name);
     return 0;
@@ -199,6 +256,49 @@ template std::vector<float> Location::read<float>(const std::string&) const;
 template std::vector<std::int64_t> Location::read<std::int64_t>(const std::string&) const;
 template std::vector<std::uint8_t> Location::read<std::uint8_t>(const std::string&) const;
 
+void Location::write_box(const std::string& name, const CellBox& box, std::span<const double> v) {
+    write_box_dataset(h_.id(), where(name), name, box, v);
+}
+void Location::write_box(const std::string& name, const CellBox& box, std::span<const float> v) {
+    write_box_dataset(h_.id(), where(name), name, box, v);
+}
+
+template <class T>
+std::vector<T> Location::read_box(const std::string& name, const CellBox& box) const {
+    if (!box_inside(box))
+        throw InputError(
+            fmt::format("{}: a box of {}×{}×{} cells at ({}, {}, {}) lies outside the "
+                        "{}×{}×{} lattice of {}",
+                        file_, box.n[0], box.n[1], box.n[2], box.lo[0], box.lo[1], box.lo[2],
+                        box.lattice[0], box.lattice[1], box.lattice[2], where(name)));
+    const std::size_t n = size_of(name);
+    if (std::int64_t(n) != box.lattice_values())
+        throw InputError(
+            fmt::format("{}: {} holds {} values where its lattice has {}: the file is "
+                        "damaged",
+                        file_, where(name), n, box.lattice_values()));
+    const std::string type = element_type(name);
+    if (type != TypeOf<T>::name)
+        throw InputError(fmt::format(
+            "{} holds {} values, expected {}: not a checkpoint of this bridgelb version",
+            where(name), type, TypeOf<T>::name));
+    const Handle d = open_dataset(name);
+    Handle file_space(H5Dget_space(d.id()), Handle::Kind::dataspace);
+    const hsize_t layer[1] = {hsize_t(box.n[0] * box.n[1] * box.per_cell)};
+    Handle mem(H5Screate_simple(1, layer, nullptr), Handle::Kind::dataspace);
+    std::vector<T> out(std::size_t(box.box_values()));
+    for (std::int64_t z = 0; z < box.n[2] && layer[0] > 0; ++z) {
+        select_layer(file_space.id(), box, z);
+        if (H5Dread(d.id(), TypeOf<T>::mem(), mem.id(), file_space.id(), H5P_DEFAULT,
+                    out.data() + z * std::int64_t(layer[0])) < 0)
+            throw InputError(fmt::format("{}: cannot read {} (the file is truncated or damaged)",
+                                         file_, where(name)));
+    }
+    return out;
+}
+template std::vector<double> Location::read_box<double>(const std::string&, const CellBox&) const;
+template std::vector<float> Location::read_box<float>(const std::string&, const CellBox&) const;
+
 void Location::write_text(const std::string& name, const std::string& text) {
     write(name, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()),
                                               text.size()));
@@ -284,6 +384,17 @@ File File::open(const std::string& path) {
         throw InputError(fmt::format(
             "'{}' cannot be opened as HDF5 (truncated or damaged, e.g. copied while it was "
             "written): use an earlier checkpoint",
+            path));
+    return File(std::move(f), path, "/");
+}
+
+File File::open_for_update(const std::string& path) {
+    quiet();
+    Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), Handle::Kind::file);
+    if (!f.valid())
+        throw RunError(fmt::format(
+            "cannot open HDF5 file '{}' for writing: is the folder writable and shared by every "
+            "rank (checkpoint.folder on a file system all ranks see)?",
             path));
     return File(std::move(f), path, "/");
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -69,6 +70,57 @@ TEST(Hdf5, RoundTripOfEveryElementTypeAndAttribute) {
     EXPECT_THROW(g.read<double>("absent"), InputError);
     EXPECT_THROW(file.group("absent"), InputError);
     EXPECT_THROW(g.attribute("absent"), InputError);
+}
+
+// A lattice's dataset written box by box (the MPI ranks' blocks, in turn, each reopening the
+// file) is the dataset written whole, and any box reads back its own values.
+TEST(Hdf5, BoxesOfALatticeWrittenInTurnAreTheWholeDataset) {
+    const std::string p = temp_path("boxes.h5");
+    const std::array<std::int64_t, 3> L{5, 4, 3};
+    const std::int64_t P = 2;
+    auto value = [&](std::int64_t x, std::int64_t y, std::int64_t z, std::int64_t j) {
+        return 1000.0 * z + 100.0 * y + 10.0 * x + double(j) + 0.5;
+    };
+    auto box_values = [&](const io::h5::CellBox& b) {
+        std::vector<double> v;
+        for (std::int64_t z = 0; z < b.n[2]; ++z)
+            for (std::int64_t y = 0; y < b.n[1]; ++y)
+                for (std::int64_t x = 0; x < b.n[0]; ++x)
+                    for (std::int64_t j = 0; j < P; ++j)
+                        v.push_back(value(b.lo[0] + x, b.lo[1] + y, b.lo[2] + z, j));
+        return v;
+    };
+    auto box = [&](std::array<std::int64_t, 3> lo, std::array<std::int64_t, 3> n) {
+        io::h5::CellBox b;
+        b.lattice = L, b.lo = lo, b.n = n, b.per_cell = P;
+        return b;
+    };
+    // Four blocks of a 2 × 2 × 1 grid with uneven cuts, the last one first.
+    const std::vector<io::h5::CellBox> blocks = {
+        box({2, 1, 0}, {3, 3, 3}), box({0, 1, 0}, {2, 3, 3}), box({2, 0, 0}, {3, 1, 3}),
+        box({0, 0, 0}, {2, 1, 3})};
+    {
+        auto file = io::h5::File::create(p);
+        file.create_group("fluid");
+        file.close();
+    }
+    for (const auto& b : blocks) {
+        auto file = io::h5::File::open_for_update(p);
+        auto g = file.group("fluid");
+        g.write_box("v", b, std::span<const double>(box_values(b)));
+        file.close();
+    }
+    auto file = io::h5::File::open(p);
+    auto g = file.group("fluid");
+    EXPECT_EQ(g.read<double>("v"), box_values(box({0, 0, 0}, L)));
+    const auto inner = box({1, 1, 1}, {3, 2, 2});
+    EXPECT_EQ(g.read_box<double>("v", inner), box_values(inner));
+    // A box outside the lattice, or a lattice of another size, is refused.
+    EXPECT_THROW(g.read_box<double>("v", box({3, 0, 0}, {3, 1, 1})), InputError);
+    auto other = inner;
+    other.lattice = {5, 4, 4};
+    EXPECT_THROW(g.read_box<double>("v", other), InputError);
+    EXPECT_THROW(g.read_box<float>("v", inner), InputError);
 }
 
 TEST(Hdf5, BadFilesAreInputErrorsNamingTheFile) {

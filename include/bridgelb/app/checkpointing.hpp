@@ -71,9 +71,17 @@ class Checkpointing {
     /// The driver part with the case identity, mode and version filled in.
     io::DriverState driver_state(long long step, double time_s) const;
     /// Writes a checkpoint of `d.step` (the driver part plus what `parts` adds), keeps the
-    /// newest checkpoint.keep, and returns its path.
+    /// newest checkpoint.keep, and returns its path. Called by the rank that writes (rank 0).
     std::string write(const io::DriverState& d,
                       const std::function<void(io::CheckpointWriter&)>& parts);
+    /// The same with a lattice divided over MPI ranks, collective: rank 0 writes the driver
+    /// part and `parts`, then every rank in turn, rank 0 first, writes its blocks into the one
+    /// file (`blocks`, given the file's root: io::save_fluid and the like with its block's
+    /// place), so no rank holds more than its own block. Returns the path on rank 0, empty on
+    /// the others. One rank: write(d, parts) and blocks on the same file.
+    std::string write(const io::DriverState& d,
+                      const std::function<void(io::CheckpointWriter&)>& parts,
+                      const std::function<void(io::h5::Location&)>& blocks);
     /// Prints why the run stopped and how to go on; returns the exit code (128 + signal).
     int stopped(int sig, long long step, double time_s, const std::string& path) const;
     const std::string& folder() const { return folder_; }

@@ -210,20 +210,22 @@ class Coupler {
     virtual void divide_grains(parallel::DemExchange& exchange) { (void)exchange; }
 
     // ---- checkpoints (io/checkpoint.hpp, app/checkpointing.hpp) -----------------------------
-    /// true when save_state/load_state hold everything the coupler carries from step to step;
-    /// a coupled run refuses checkpoints and --restart otherwise.
+    /// true when the checkpoint writers below and load_state hold everything the coupler
+    /// carries from step to step; a coupled run refuses checkpoints and --restart otherwise.
     virtual bool can_checkpoint() const { return false; }
-    /// The coupler's evolving state (its fluid, coupling memory) into a checkpoint group.
-    virtual void save_state(io::h5::Location& group) const { (void)group; }
-    /// What save_state writes, taken now. On MPI ranks (a decomposed coupler) every rank calls
-    /// it (collective): the blocks are assembled on rank 0, whose writer puts into its checkpoint
-    /// group the state one rank would write; the other ranks' writer is not called. Default
-    /// (the fluid whole on this rank): save_state itself.
+    /// What the coupler carries besides its lattice (coupling memory, counters), taken now, as
+    /// a writer of its checkpoint group that rank 0 calls. Collective on MPI ranks (per-grain
+    /// memory gathered in id order, counts summed), so the group is the one a single rank
+    /// writes.
     virtual std::function<void(io::h5::Location&)> state_for_checkpoint() const {
-        return [this](io::h5::Location& group) { save_state(group); };
+        return [](io::h5::Location&) {};
     }
+    /// This rank's block of the coupler's lattice into the group's "fluid" (io::save_fluid; the
+    /// first block creates it): every rank in turn, after rank 0's state_for_checkpoint writer
+    /// (app::Checkpointing::write).
+    virtual void save_block(io::h5::Location& group) const { (void)group; }
     /// Back from a checkpoint; called after grains_changed() with the restored grains. A
-    /// decomposed coupler takes its block from the whole lattice the file holds, so a run
+    /// decomposed coupler reads its block of the whole lattice the file holds, so a run
     /// restarts on any rank count.
     virtual void load_state(const io::h5::Location& group) { (void)group; }
 };

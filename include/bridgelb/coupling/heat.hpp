@@ -110,12 +110,13 @@ class Heat {
     void append_fields(std::vector<io::ImageField>& out) const;
     /// The thermal part of a checkpoint: the populations per interior cell (f*_q as stored, Q
     /// per cell, x fastest; solid cells 0), independent of the AA parity and of rank blocks,
-    /// with the step count. save(g) on the whole lattice; on a decomposed one each rank takes
-    /// block_cells(), rank 0 gathers them (parallel::gather_blocks) and writes them with
-    /// save(g, all). load() restores this block's cells (any rank count wrote the file).
+    /// with the step count. save(g) writes this block's cells (block_cells()) into the whole
+    /// lattice's dataset, the first block (rank 0's) the shape, step count and activations too;
+    /// on a decomposed lattice every rank calls it in turn on the one file
+    /// (app::Checkpointing::write). load() reads this block's cells only (any rank count wrote
+    /// the file).
     std::vector<double> block_cells() const;
     void save(io::h5::Location& g) const;
-    void save(io::h5::Location& g, std::span<const double> all_cells) const;
     void load(const io::h5::Location& g);
     /// Collective on a decomposed lattice (the ranks' sums in rank order, extremes).
     nlohmann::json summary() const;
@@ -159,6 +160,7 @@ class Heat {
     double dx_ = 0;
     int nx_ = 0, ny_ = 0, nz_ = 0;                      // this block's (the lattice's on one rank)
     std::array<int, 3> lo_{0, 0, 0}, global_{0, 0, 0};  // its place in the whole lattice
+    io::h5::CellBox box() const;                        // that place, for the checkpoint
     bool decomposed_ = false;
     lbm::Thermal th_;
     double rho_f_ = 0;

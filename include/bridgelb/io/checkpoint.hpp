@@ -80,21 +80,18 @@ void restore_fluid_cells(const FluidCells<Real>& cells, const std::array<int, 3>
                          lbm::Fluid<Real>& fl, const std::string& file);
 
 /// The fluid part (/fluid): shape, step count and FluidCells' arrays (ε, K and U only for the
-/// unresolved mode's porous formulation).
+/// unresolved mode's porous formulation), each one dataset over the whole lattice. `fl` is the
+/// block at `offset` of the lattice `global` (the defaults: fl is the whole lattice). The first
+/// block written into a group (rank 0's) writes the shape and step count and creates each
+/// dataset at the lattice's size; every block writes its own slabs (h5::Location::write_box).
+/// On MPI ranks each rank calls it in turn on the one file (app::Checkpointing::write), so no
+/// rank holds more than its block.
 template <class Real>
-void save_fluid(h5::Location& group, const lbm::Fluid<Real>& fl);
-/// The FluidCells datasets: what save_fluid writes (a decomposed run's rank 0 writes the
-/// gathered lattice with it).
-template <class Real>
-void save_fluid_cells(h5::Location& group, const FluidCells<Real>& cells);
-/// The FluidCells datasets of a /fluid part. InputError naming the file when they are missing,
-/// inconsistent or of another precision.
-template <class Real>
-FluidCells<Real> load_fluid_cells(const h5::Location& group);
-/// Writes the stored state into `fl`, which must be set up from the same case (geometry,
-/// faces, model). `global` is the lattice the checkpoint covers and `offset` the first cell of
-/// fl's block in it (the defaults: fl is the whole lattice). InputError naming the file when
-/// the lattice or precision differs.
+void save_fluid(h5::Location& group, const lbm::Fluid<Real>& fl,
+                std::array<int, 3> global = {0, 0, 0}, std::array<int, 3> offset = {0, 0, 0});
+/// Writes the stored state of fl's block into `fl`, which must be set up from the same case
+/// (geometry, faces, model); only the block's slabs are read. `global` and `offset` as for
+/// save_fluid. InputError naming the file when the lattice or precision differs.
 template <class Real>
 void load_fluid(const h5::Location& group, lbm::Fluid<Real>& fl,
                 std::array<int, 3> global = {0, 0, 0}, std::array<int, 3> offset = {0, 0, 0});
@@ -115,6 +112,14 @@ class CheckpointWriter {
     CheckpointWriter& operator=(const CheckpointWriter&) = delete;
     /// A new group for one part ("fluid", "dem", "driver").
     h5::Location part(const std::string& name) { return file_->create_group(name); }
+    /// The open file (its root group).
+    h5::Location& root() { return *file_; }
+    /// Closes the temporary file without committing it, so that another process (the next
+    /// MPI rank) can open it for writing (h5::File::open_for_update(tmp_path())); resume()
+    /// reopens it here.
+    void suspend();
+    void resume();
+    const std::string& tmp_path() const { return tmp_; }
     /// Marks the file complete, closes it, fsyncs it, renames it into place and fsyncs the
     /// folder. RunError on failure (the previous checkpoint is untouched).
     void commit();

@@ -10,9 +10,14 @@
 //   auto r = io::h5::File::open(path);               // InputError naming the file when it is
 //   auto v = r.group("fluid").read<double>("populations");   // missing, truncated or not HDF5
 //
+// A lattice's per-cell values are one 1-D dataset, [cell][per_cell] with x fastest; a box of
+// cells (one MPI rank's block) is written into and read from its part of it (write_box,
+// read_box), so no process needs the whole lattice in memory.
+//
 // HDF5's own error stack printing is switched off: failures become exceptions with the file,
 // the object and what to do. Reading a missing or mistyped object is an InputError (the file is
 // the user's input); failing to write is a RunError.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -48,6 +53,17 @@ class Handle {
     Kind kind_ = Kind::file;
 };
 
+/// A box of cells in a lattice whose values are stored [cell][per_cell], x fastest: the box's
+/// values in the same order are its part of the lattice's dataset.
+struct CellBox {
+    std::array<std::int64_t, 3> lattice{0, 0, 0};  ///< the whole lattice, cells per axis
+    std::array<std::int64_t, 3> lo{0, 0, 0};       ///< the box's first cell
+    std::array<std::int64_t, 3> n{0, 0, 0};        ///< the box's cells per axis
+    std::int64_t per_cell = 1;
+    std::int64_t lattice_values() const { return lattice[0] * lattice[1] * lattice[2] * per_cell; }
+    std::int64_t box_values() const { return n[0] * n[1] * n[2] * per_cell; }
+};
+
 /// A file or a group: something that holds datasets, attributes and groups.
 class Location {
   public:
@@ -65,6 +81,15 @@ class Location {
     void write(const std::string& name, std::span<const float> v);
     void write(const std::string& name, std::span<const std::int64_t> v);
     void write(const std::string& name, std::span<const std::uint8_t> v);
+    /// Writes `v` (box.box_values() of them) into the box's part of the 1-D dataset `name`,
+    /// which is created with box.lattice_values() elements when absent (the first box written).
+    /// RunError on a size mismatch or a failed write.
+    void write_box(const std::string& name, const CellBox& box, std::span<const double> v);
+    void write_box(const std::string& name, const CellBox& box, std::span<const float> v);
+    /// The box's part of the 1-D dataset `name`, which must hold box.lattice_values() elements
+    /// of type T (InputError naming the file otherwise).
+    template <class T>
+    std::vector<T> read_box(const std::string& name, const CellBox& box) const;
     /// Reads a whole 1-D dataset; InputError when absent or of another element type.
     template <class T>
     std::vector<T> read(const std::string& name) const;
@@ -104,6 +129,9 @@ class File : public Location {
     /// Opens `path` read-only. InputError naming the file when it is absent, unreadable,
     /// truncated or not HDF5.
     static File open(const std::string& path);
+    /// Opens an existing file for writing (a checkpoint that the ranks fill in turn). RunError
+    /// when it cannot.
+    static File open_for_update(const std::string& path);
     /// Flushes HDF5's buffers to the operating system.
     void flush();
     /// Closes the file (idempotent); RunError when the final write fails.
@@ -117,5 +145,9 @@ extern template std::vector<double> Location::read<double>(const std::string&) c
 extern template std::vector<float> Location::read<float>(const std::string&) const;
 extern template std::vector<std::int64_t> Location::read<std::int64_t>(const std::string&) const;
 extern template std::vector<std::uint8_t> Location::read<std::uint8_t>(const std::string&) const;
+extern template std::vector<double> Location::read_box<double>(const std::string&,
+                                                               const CellBox&) const;
+extern template std::vector<float> Location::read_box<float>(const std::string&,
+                                                             const CellBox&) const;
 
 }  // namespace bridgelb::io::h5

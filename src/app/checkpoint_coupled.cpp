@@ -49,11 +49,16 @@ void replay_loss_samples(study::LossMonitor& m, const nlohmann::json& a) {
 }
 
 // nlohmann::json writes doubles with 17 significant digits, which read back exactly.
-nlohmann::json to_json(const CoupledState& st) {
+nlohmann::json to_json(const coupling::VirtualMassMemory& dv_prev) {
     nlohmann::json dv = nlohmann::json::array();
-    for (auto& [id, d] : st.dv_prev)
+    for (auto& [id, d] : dv_prev)
         dv.push_back(
             {id, d.first.x(), d.first.y(), d.first.z(), d.second.x(), d.second.y(), d.second.z()});
+    return dv;
+}
+
+nlohmann::json to_json(const CoupledState& st) {
+    const nlohmann::json dv = to_json(st.dv_prev);
     return {{"step", st.step},
             {"time", st.time},
             {"left", st.left},
@@ -99,7 +104,25 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
     // (collective). Rank 0 writes these, then every rank in turn its block of the lattice and
     // of the temperature, so the file is the one a single rank writes.
     dem::SystemState grains;
-    if (divided_grains) grains = parallel::gather_state(dem);
+    coupling::VirtualMassMemory dv_prev;  // divided: the owners', on rank 0
+    if (divided_grains) {
+        grains = parallel::gather_state(dem);
+        // The virtual mass's memory (resolved mode), per owned grain: whether it has one, then
+        // its two vectors; on rank 0 in the gathered grains' order.
+        const auto& P = dem.particles();
+        std::vector<double> mine(7 * P.size(), 0.0);
+        for (std::size_t i = 0; i < P.size(); ++i)
+            if (const auto it = st.dv_prev.find(P.id[i]); it != st.dv_prev.end()) {
+                mine[7 * i] = 1;
+                for (int a = 0; a < 3; ++a)
+                    mine[7 * i + 1 + std::size_t(a)] = it->second.first[a],
+                                     mine[7 * i + 4 + std::size_t(a)] = it->second.second[a];
+            }
+        const auto all = parallel::gather_by_id(dem, mine, 7);
+        for (std::size_t k = 0; 7 * k + 7 <= all.size() && k < grains.id.size(); ++k)
+            if (const double* v = &all[7 * k]; v[0] != 0)
+                dv_prev[grains.id[k]] = {Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6])};
+    }
     auto coupler_state = coupler.state_for_checkpoint();
     // The clamp counts are each rank's cells': the file holds their sum.
     const long long clamped_low = (long long)parallel::sum(std::int64_t(st.clamped_low)),
@@ -107,6 +130,7 @@ std::string write_coupled_checkpoint(Checkpointing& ck, const CoupledState& st,
     auto d = ck.driver_state(st.step, st.time);
     if (parallel::rank() == 0) {  // the driver part is rank 0's (it keeps the .pvd series)
         auto loop = to_json(st);
+        if (divided_grains) loop["dv_prev"] = to_json(dv_prev);
         loop["clamped_low"] = clamped_low, loop["clamped_high"] = clamped_high;
         nlohmann::json m{{"loop", loop}, {"frames", nlohmann::json::parse(pvd.entries_json())}};
         if (st.loss) m["loss_samples"] = loss_samples(*st.loss);

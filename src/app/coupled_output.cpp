@@ -147,24 +147,17 @@ CoupledOutput::Grains CoupledOutput::gather() const {
     g.contacts = parallel::gather_contacts(dem_);
     // The hydrodynamic loads of the step (the loop's, laid out as the rank's grains), the
     // owners', in id order as the gathered grains.
-    const auto& P = dem_.particles();
-    std::vector<double> mine;
-    for (std::size_t i = 0; i < P.size(); ++i) {
-        if (P.ghost[i]) continue;
-        const Vec3 f = i < fh_.size() ? fh_[i] : Vec3::Zero();
-        const Vec3 t = i < th_.size() ? th_[i] : Vec3::Zero();
-        mine.insert(mine.end(), {double(P.id[i]), f.x(), f.y(), f.z(), t.x(), t.y(), t.z()});
-    }
-    const auto parts = parallel::gather_to_root(std::as_bytes(std::span<const double>(mine)));
-    if (parts.empty()) return g;
-    std::vector<std::array<double, 7>> rows;
-    for (const auto& part : parts) {
-        const auto* d = reinterpret_cast<const double*>(part.data());
-        for (std::size_t k = 0; k + 7 <= part.size() / sizeof(double); k += 7)
-            rows.push_back({d[k], d[k + 1], d[k + 2], d[k + 3], d[k + 4], d[k + 5], d[k + 6]});
-    }
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
-    for (const auto& r : rows) g.fh.emplace_back(r[1], r[2], r[3]), g.th.emplace_back(r[4], r[5], r[6]);
+    const std::size_t n = dem_.particles().size();
+    std::vector<double> mine(6 * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a) {
+            mine[6 * i + std::size_t(a)] = i < fh_.size() ? fh_[i][a] : 0.0;
+            mine[6 * i + 3 + std::size_t(a)] = i < th_.size() ? th_[i][a] : 0.0;
+        }
+    const auto all = parallel::gather_by_id(dem_, mine, 6);
+    for (std::size_t k = 0; k + 6 <= all.size(); k += 6)
+        g.fh.emplace_back(all[k], all[k + 1], all[k + 2]),
+            g.th.emplace_back(all[k + 3], all[k + 4], all[k + 5]);
     return g;
 }
 

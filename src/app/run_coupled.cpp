@@ -90,7 +90,7 @@ void follow_ids(std::span<const std::int64_t> from, std::span<const std::int64_t
 std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetup& s,
                                                      const units::Converter& conv,
                                                      coupling::Coupler& coupler, dem::System& dem,
-                                                     coupling::Heat* heat, bool checkpoints) {
+                                                     coupling::Heat* heat) {
     const std::string mode = coupler.mode();
     const parallel::Decomposition* dec = coupler.decomposition();
     const bool resolved = coupler.resolves_grains();
@@ -107,10 +107,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetu
                         mode));
     if (resolved && heat)
         refuse("the resolved mode's grains are not heated on divided ranks yet (thermal.enabled)");
-    if (resolved && checkpoints)
-        refuse(
-            "the resolved mode writes no checkpoint of divided grains yet (set "
-            "checkpoint.every_steps = 0 and run without --restart)");
     const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
     // The mud's temperature heats a grain from the 8 cells around its centre: every rank holding
     // one of them holds the grain (they lie within √3 dx of it).
@@ -203,7 +199,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     std::unique_ptr<parallel::DemExchange> grain_ranks;
     // (A restart divides the grains once it has read them.)
     if (divided && !ck.restarting())
-        grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get(), ck.periodic() || ck.restarting());
+        grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
     const std::string name = c.str("simulation.name");
     const double dt = conv.dt();
     const double end_time = c.real("simulation.end_time");
@@ -238,7 +234,7 @@ int run_coupled_case(const config::Case& c, const coupling::LatticeSetup& s,
     Progress progress(opt.progress && root, steps, double(fluid_cells));
     if (ck.restarting()) {
         restore_coupled_run(ck, dem, *coupler, st, heat.get());
-        if (divided) grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get(), ck.periodic() || ck.restarting());
+        if (divided) grain_ranks = divide_grains(s, conv, *coupler, dem, heat.get());
     } else {
         if (hooks.place_grains) hooks.place_grains(dem);
         coupler->grains_changed(dem);

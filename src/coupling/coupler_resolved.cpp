@@ -391,18 +391,42 @@ class ResolvedCoupler final : public Coupler {
     // Checkpoints: the fluid (with the IB force field it last stepped with), the enclosed-fluid
     // momenta of the previous step (the internal-momentum term differences them), mass0.
     bool can_checkpoint() const override { return true; }
-    // The enclosed momenta are every rank's alike (replicated grains; divided grains refuse
-    // checkpoints in this mode).
+    // The enclosed momenta of the grains the file holds, in its order: every rank's alike with
+    // replicated grains; divided grains' are the owners', gathered in id order (the order of
+    // the gathered grains; collective). A restart takes the whole system on every rank before
+    // dividing it, and follow_enclosed then carries each grain's by its id.
     std::function<void(io::h5::Location&)> state_for_checkpoint() const override {
-        return [this](io::h5::Location& g) {
-            auto flat = [](const std::vector<ibm::V3>& v) {
-                std::vector<double> out;
-                for (auto& a : v) out.insert(out.end(), a.begin(), a.end());
-                return out;
-            };
-            g.write("enclosed_momentum", std::span<const double>(flat(cp_.enclosed_momentum())));
-            g.write("enclosed_angular_momentum",
-                    std::span<const double>(flat(cp_.enclosed_angular_momentum())));
+        auto lin = std::make_shared<std::vector<double>>(),
+             ang = std::make_shared<std::vector<double>>();
+        const auto& L = cp_.enclosed_momentum();
+        const auto& A = cp_.enclosed_angular_momentum();
+        if (grain_ranks_) {
+            // The momenta are laid out as the grains of the last step (enclosed_ids_); a list
+            // build since may have moved grains: each owned grain's by its id.
+            std::unordered_map<std::int64_t, std::size_t> at;
+            if (L.size() == enclosed_ids_.size() && A.size() == L.size())
+                for (std::size_t k = 0; k < enclosed_ids_.size(); ++k)
+                    at.emplace(enclosed_ids_[k], k);
+            const auto& ids = dem_->particles().id;
+            std::vector<double> mine(6 * ids.size(), 0.0);
+            for (std::size_t i = 0; i < ids.size(); ++i)
+                if (const auto it = at.find(ids[i]); it != at.end())
+                    for (std::size_t a = 0; a < 3; ++a)
+                        mine[6 * i + a] = L[it->second][a], mine[6 * i + 3 + a] = A[it->second][a];
+            const auto all = parallel::gather_by_id(*dem_, mine, 6);
+            for (std::size_t k = 0; k + 6 <= all.size(); k += 6) {
+                lin->insert(lin->end(), all.begin() + std::ptrdiff_t(k),
+                            all.begin() + std::ptrdiff_t(k + 3));
+                ang->insert(ang->end(), all.begin() + std::ptrdiff_t(k + 3),
+                            all.begin() + std::ptrdiff_t(k + 6));
+            }
+        } else {
+            for (const auto& v : L) lin->insert(lin->end(), v.begin(), v.end());
+            for (const auto& v : A) ang->insert(ang->end(), v.begin(), v.end());
+        }
+        return [this, lin, ang](io::h5::Location& g) {
+            g.write("enclosed_momentum", std::span<const double>(*lin));
+            g.write("enclosed_angular_momentum", std::span<const double>(*ang));
             g.write("mass0", std::span<const double>(&mass0_, 1));
         };
     }

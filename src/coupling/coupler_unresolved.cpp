@@ -323,7 +323,7 @@ class UnresolvedCoupler final : public Coupler {
             have_prev_ && vprev_.size() == prev_id_.size() && fprev_.size() == prev_id_.size();
         if (valid)
             for (std::size_t k = 0; k < prev_id_.size(); ++k) at.emplace(prev_id_[k], k);
-        std::vector<double> mine;  // id, v, F per owned grain
+        std::vector<double> mine(6 * P.size(), 0.0);  // v, F per grain (the owned ones taken)
         for (std::size_t i = 0; i < P.size() && valid; ++i) {
             if (P.ghost[i]) continue;
             const auto it = at.find(P.id[i]);
@@ -331,24 +331,17 @@ class UnresolvedCoupler final : public Coupler {
                 valid = false;
                 break;
             }
-            mine.push_back(double(P.id[i]));
-            for (int a = 0; a < 3; ++a) mine.push_back(vprev_[it->second][a]);
-            for (int a = 0; a < 3; ++a) mine.push_back(fprev_[it->second][a]);
+            for (int a = 0; a < 3; ++a)
+                mine[6 * i + std::size_t(a)] = vprev_[it->second][a],
+                             mine[6 * i + 3 + std::size_t(a)] = fprev_[it->second][a];
         }
         valid = parallel::min(valid ? 1.0 : 0.0) > 0;
-        const auto parts = parallel::gather_to_root(std::as_bytes(std::span<const double>(mine)));
+        const auto all = parallel::gather_by_id(*dem_, mine, 6);
         GrainMemory m;
-        if (parts.empty() || !valid) return m;
-        std::vector<std::array<double, 7>> rows;
-        for (const auto& part : parts) {
-            const auto* d = reinterpret_cast<const double*>(part.data());
-            for (std::size_t k = 0; k + 7 <= part.size() / sizeof(double); k += 7)
-                rows.push_back({d[k], d[k + 1], d[k + 2], d[k + 3], d[k + 4], d[k + 5], d[k + 6]});
-        }
-        std::sort(rows.begin(), rows.end(),
-                  [](const auto& a, const auto& b) { return a[0] < b[0]; });
-        for (const auto& r : rows)
-            m.v.emplace_back(r[1], r[2], r[3]), m.f.emplace_back(r[4], r[5], r[6]);
+        if (parallel::rank() != 0 || !valid) return m;
+        for (std::size_t k = 0; k + 6 <= all.size(); k += 6)
+            m.v.emplace_back(all[k], all[k + 1], all[k + 2]),
+                m.f.emplace_back(all[k + 3], all[k + 4], all[k + 5]);
         m.valid = true;
         return m;
     }

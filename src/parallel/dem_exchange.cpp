@@ -646,6 +646,29 @@ dem::SystemState gather_state(const dem::System& s) {
     return st;
 }
 
+std::vector<double> gather_by_id(const dem::System& s, std::span<const double> values, int stride) {
+    const auto& P = s.particles();
+    const std::size_t w = std::size_t(stride);
+    std::vector<double> mine;  // id, then the grain's values
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (P.ghost[i]) continue;
+        mine.push_back(double(P.id[i]));
+        mine.insert(mine.end(), values.begin() + std::ptrdiff_t(i * w),
+                    values.begin() + std::ptrdiff_t((i + 1) * w));
+    }
+    std::vector<std::vector<double>> rows;
+    for (const auto& part : gather_to_root(std::as_bytes(std::span<const double>(mine)))) {
+        const auto* d = reinterpret_cast<const double*>(part.data());
+        const std::size_t n = part.size() / sizeof(double);
+        for (std::size_t k = 0; k + w + 1 <= n; k += w + 1) rows.emplace_back(d + k, d + k + w + 1);
+    }
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+    std::vector<double> out;
+    out.reserve(rows.size() * w);
+    for (const auto& r : rows) out.insert(out.end(), r.begin() + 1, r.end());
+    return out;
+}
+
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s) {
     std::vector<std::byte> mine;
     Packer p{mine};

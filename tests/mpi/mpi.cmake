@@ -322,9 +322,6 @@ bridgelb_mpi_divided_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.tom
 # What divided grains do not support yet is refused, naming the option.
 bridgelb_mpi_refusal(divided_one_rank 1 ${MPI_DIR}/unresolved_settling.toml "--grains;divided"
   "--grains divided divides the grains between MPI ranks")
-bridgelb_mpi_refusal(divided_resolved_checkpoints 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
-  "--grains;divided;--set;checkpoint.every_steps=50"
-  "--grains divided: the resolved mode writes no checkpoint of divided grains yet")
 bridgelb_mpi_refusal(divided_resolved_thermal 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
   "--grains;divided;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
   "--grains divided: the resolved mode's grains are not heated on divided ranks yet")
@@ -376,3 +373,12 @@ bridgelb_mpi_divided_restart_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_
   2,4:2x2x1,1 80 1e-9 0.025 MAX_DT 1e-5
   SETS output.grains_csv_interval=0.005 ${pour_thermal} simulation.name=unresolved_pour_thermal
   SUMMARY_KEYS bridge)
+# The resolved mode: the enclosed-fluid momenta of the last step and the virtual mass's memory
+# (the loop's) of the owners' grains, gathered in id order with the grains; a restart divides
+# them anew and each follows its grain by its id. The quickstart (the pill, injection,
+# lubrication) along 2 → 4 (2x2x1) → 1 ranks, 160 steps a stage (to 20 ms), within 1e-8 m of
+# one straight rank (as mpi.divided_resolved_quickstart), its 2-rank stage twice bitwise.
+bridgelb_mpi_divided_restart_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
+  2,4:2x2x1,1 160 1e-8 0.02 AGAIN 0
+  SETS output.vtk=false output.particles=false output.grains_csv_interval=0.0025
+       simulation.name=resolved_quickstart)

@@ -146,6 +146,11 @@ dem::Particles gather_grains(const dem::System& s);
 /// writes, so that it restarts on any rank count; the other ranks get an empty state.
 /// Collective.
 dem::SystemState gather_state(const dem::System& s);
+/// Per-grain values of the owned grains (`stride` doubles a grain, laid out as s's grains;
+/// the copies' are not taken) on rank 0, in id order: gather_grains' order, so value k·stride…
+/// belongs to its k-th grain. The other ranks get none. Collective. What follows a divided
+/// run's grains into its output and checkpoints (hydrodynamic loads, coupling memory).
+std::vector<double> gather_by_id(const dem::System& s, std::span<const double> values, int stride);
 /// Every rank's counted contacts (dem::System::contacts) on rank 0, i and j the grains' places
 /// in gather_grains' order (j < 0: a wall, −1 − its index). Collective.
 std::vector<dem::ContactInfo> gather_contacts(const dem::System& s);

@@ -93,7 +93,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetu
                                                      coupling::Heat* heat) {
     const std::string mode = coupler.mode();
     const parallel::Decomposition* dec = coupler.decomposition();
-    const bool resolved = coupler.resolves_grains();
     auto refuse = [](const std::string& what) {
         throw InputError(
             fmt::format("--grains divided: {}; leave --grains out (every rank then "
@@ -105,8 +104,6 @@ std::unique_ptr<parallel::DemExchange> divide_grains(const coupling::LatticeSetu
             fmt::format("simulation.mode = \"{}\" holds every grain on every rank (only the "
                         "unresolved mode divides its grains so far)",
                         mode));
-    if (resolved && heat)
-        refuse("the resolved mode's grains are not heated on divided ranks yet (thermal.enabled)");
     const auto blocks = parallel::DemBlocks::lattice(*dec, s.origin, conv.dx());
     // The mud's temperature heats a grain from the 8 cells around its centre: every rank holding
     // one of them holds the grain (they lie within √3 dx of it).

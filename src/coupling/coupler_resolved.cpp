@@ -183,12 +183,22 @@ class ResolvedCoupler final : public Coupler {
     }
     // On ranks (collective): the rank holding the cell gives it, the others zero (exact sum).
     std::vector<Vec3> fluid_velocities(std::span<const Vec3> x) const override {
+        return velocities(x, true);
+    }
+    // Divided grains: this rank's share, which the ranks holding a grain complete (Heat).
+    std::vector<Vec3> fluid_velocities_here(std::span<const Vec3> x) const override {
+        return velocities(x, false);
+    }
+    std::vector<Vec3> velocities(std::span<const Vec3> x, bool exchange) const {
         const auto& fl = *fs_.fluid;
-        return velocities_at(fs_, s_.origin, conv_.dx(), x, [&](const std::array<int, 3>& c) {
-            const auto v = fl.velocity(c[0], c[1], c[2]);
-            return Vec3(conv_.to_si_velocity(v[0]), conv_.to_si_velocity(v[1]),
-                        conv_.to_si_velocity(v[2]));
-        });
+        return velocities_at(
+            fs_, s_.origin, conv_.dx(), x,
+            [&](const std::array<int, 3>& c) {
+                const auto v = fl.velocity(c[0], c[1], c[2]);
+                return Vec3(conv_.to_si_velocity(v[0]), conv_.to_si_velocity(v[1]),
+                            conv_.to_si_velocity(v[2]));
+            },
+            exchange);
     }
 
     Vec3 fluid_momentum() const override {

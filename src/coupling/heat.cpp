@@ -436,25 +436,9 @@ void Heat::heat_grains(
         heat_own_grains(dem, fluid, dt, resolved, fluid_velocities);
         return;
     }
-    // Where each grain feels the mud: six points 1.5 dx outside a resolved grain, the centre of
-    // an unresolved one; sampled for all grains at once (one exchange on ranks).
+    // Sampled for all grains at once (one exchange on ranks).
     const int per = resolved ? 6 : 1;
-    std::vector<Vec3> where;
-    where.reserve(P.x.size() * std::size_t(per));
-    for (std::size_t i = 0; i < P.x.size(); ++i) {
-        const Vec3 c = P.x[i];
-        if (!resolved) {
-            where.push_back(c);
-            continue;
-        }
-        const double r = P.r[i] + 1.5 * dx_;
-        for (int a = 0; a < 3; ++a)
-            for (int sgn : {-1, 1}) {
-                Vec3 q = c;
-                q[a] += sgn * r;
-                where.push_back(q);
-            }
-    }
+    const std::vector<Vec3> where = mud_points(dem, resolved);
     // The lattice ν at each centre's cell: with the temperatures when they are sampled at the
     // centres (one pass and one exchange), apart for a resolved grain's six points.
     auto at_points = sample(where, resolved ? nullptr : &fluid);
@@ -487,6 +471,27 @@ void Heat::heat_grains(
     }
 }
 
+std::vector<Vec3> Heat::mud_points(const dem::System& dem, bool resolved) const {
+    const auto& P = dem.particles();
+    std::vector<Vec3> where;
+    where.reserve(P.x.size() * (resolved ? 6 : 1));
+    for (std::size_t i = 0; i < P.x.size(); ++i) {
+        const Vec3 c = P.x[i];
+        if (!resolved) {
+            where.push_back(c);
+            continue;
+        }
+        const double r = P.r[i] + 1.5 * dx_;
+        for (int a = 0; a < 3; ++a)
+            for (int sgn : {-1, 1}) {
+                Vec3 q = c;
+                q[a] += sgn * r;
+                where.push_back(q);
+            }
+    }
+    return where;
+}
+
 void Heat::divide_grains(parallel::DemExchange& exchange) {
     grain_ranks_ = &exchange;
 }
@@ -494,23 +499,31 @@ void Heat::divide_grains(parallel::DemExchange& exchange) {
 void Heat::heat_own_grains(
     dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
     const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities) {
-    if (resolved)
-        throw RunError("Heat: resolved grains are not divided between the ranks (--grains)");
     auto& P = dem.particles();
-    const std::size_t n = P.size();
-    // Every rank samples its cells for the grains it holds (its own and its copies, one point a
-    // grain: its centre); the owner adds the copies' parts. Each cell is one rank's, so the sum
-    // is exact and the owner's samples are one rank's bit for bit.
-    auto v = block_samples(P.x, &fluid);
-    grain_ranks_->sum_to_owners(dem, v, int(kSampleValues));
-    const auto at = finish_samples(P.x, v, true);
-    std::vector<double> u(3 * n);
-    {
-        const auto part = fluid_velocities(P.x);  // this rank's cells' share
-        for (std::size_t i = 0; i < n; ++i)
-            for (int a = 0; a < 3; ++a) u[3 * i + std::size_t(a)] = part[i][a];
+    const std::size_t n = P.size(), per = resolved ? 6 : 1;
+    // Every rank samples its cells for the grains it holds (its own and its copies; the points
+    // of heat_grains); the owner adds the copies' parts. Each cell is one rank's, and every cell
+    // a grain's points read lies within the copies' reach (r + 3 dx in the resolved mode), so
+    // the sums are exact and the owner's samples are one rank's bit for bit.
+    const std::vector<Vec3> where = mud_points(dem, resolved);
+    auto v = block_samples(where, resolved ? nullptr : &fluid);
+    grain_ranks_->sum_to_owners(dem, v, int(per * kSampleValues));
+    const auto at = finish_samples(where, v, !resolved);
+    std::vector<double> nu_cell;  // the lattice ν at each centre's cell
+    if (resolved) {
+        auto c = block_samples(P.x, &fluid);
+        grain_ranks_->sum_to_owners(dem, c, int(kSampleValues));
+        nu_cell = finish_samples(P.x, c, true).viscosity;
+    } else {
+        nu_cell = at.viscosity;
     }
-    grain_ranks_->sum_to_owners(dem, u, 3);
+    std::vector<double> u(3 * per * n);
+    {
+        const auto part = fluid_velocities(where);  // this rank's cells' share
+        for (std::size_t k = 0; k < part.size(); ++k)
+            for (int a = 0; a < 3; ++a) u[3 * k + std::size_t(a)] = part[k][a];
+    }
+    grain_ranks_->sum_to_owners(dem, u, int(3 * per));
     std::vector<double> fresh;  // the activations found here: id, time, x
     for (std::size_t i = 0; i < n; ++i) {
         if (P.ghost[i]) continue;
@@ -519,9 +532,18 @@ void Heat::heat_own_grains(
             !activated_ids_.count(P.id[i]))
             fresh.insert(fresh.end(),
                          {double(P.id[i]), P.t_active[i], P.x[i].x(), P.x[i].y(), P.x[i].z()});
-        if (std::isnan(at.temperature[i])) continue;  // no mud around it: its temperature kept
-        const double nu = at.viscosity[i] * dx_ * dx_ / dt;
-        heat_one(dem, i, at.temperature[i], Vec3(u[3 * i], u[3 * i + 1], u[3 * i + 2]), nu, dt);
+        // The mean over the points with mud, summed in heat_grains' order.
+        double T_f = 0;
+        Vec3 u_f = Vec3::Zero();
+        int wet = 0;
+        for (std::size_t k = i * per; k < (i + 1) * per; ++k) {
+            if (std::isnan(at.temperature[k])) continue;
+            T_f += at.temperature[k], u_f += Vec3(u[3 * k], u[3 * k + 1], u[3 * k + 2]), ++wet;
+        }
+        if (wet == 0) continue;  // no mud around it: its temperature kept
+        T_f /= wet, u_f /= wet;
+        const double nu = nu_cell[i] * dx_ * dx_ / dt;
+        heat_one(dem, i, T_f, u_f, nu, dt);
     }
     // The copies take their owner's temperature: they activate with it in the DEM's step.
     grain_ranks_->copy_to_ghosts(dem, dem.temperature(), 1);

@@ -322,9 +322,6 @@ bridgelb_mpi_divided_test(unresolved_pour_thermal ${MPI_DIR}/unresolved_pour.tom
 # What divided grains do not support yet is refused, naming the option.
 bridgelb_mpi_refusal(divided_one_rank 1 ${MPI_DIR}/unresolved_settling.toml "--grains;divided"
   "--grains divided divides the grains between MPI ranks")
-bridgelb_mpi_refusal(divided_resolved_thermal 2 ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
-  "--grains;divided;--set;thermal.enabled=true;--set;thermal.conductivity=40;--set;thermal.heat_capacity=1000;--set;thermal.initial_temperature=300;--set;thermal.wall_temperature=350"
-  "--grains divided: the resolved mode's grains are not heated on divided ranks yet")
 # The resolved mode with divided grains: each rank holds the grains whose markers' stencils,
 # enclosed cells or lubrication gaps reach its block or its own grains (r_max + 3 dx; 2 r_max +
 # the lubrication range), the forcing's and the enclosed momentum's sums completed among the
@@ -337,6 +334,17 @@ bridgelb_mpi_refusal(divided_resolved_thermal 2 ${CMAKE_SOURCE_DIR}/cases/quicks
 bridgelb_mpi_divided_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 1e-8 0.02
   SETS simulation.end_time=0.02 output.vtk=false output.particles=false output.grains_csv=true
        output.grains_csv_interval=0.0025 simulation.name=resolved_quickstart)
+# With the mud's temperature: each grain feels the mud at six points 1.5 dx outside it, whose
+# cells lie within the copies' reach (r + 3 dx); every rank holding the grain samples its cells
+# and the owner completes them (exact), heats its grain and gives the copies its temperature.
+# Against one rank to 20 ms: positions within 1e-8 m, temperatures within 3e-5 K (measured:
+# equal to 2.5 ms, then at most 6.8e-6 K on 2 ranks, 6.5e-8 K on 2x2x1: what the positions'
+# 1e-9 m give in the mud's gradient of ~1e5 K/m at the mouth; with the owners' completion of
+# the samples switched off, 0.034 K at 2.5 ms and 0.96 K at 12.5 ms).
+bridgelb_mpi_divided_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml 2,4:2x2x1 1e-8 0.02
+  MAX_DT 3e-5
+  SETS simulation.end_time=0.02 output.vtk=false output.particles=false output.grains_csv=true
+       output.grains_csv_interval=0.0025 simulation.name=resolved_quickstart_thermal ${pour_thermal})
 # Restart with divided grains (tests/mpi/divided_restart.cmake): a checkpoint holds the owners'
 # grains gathered in id order with their springs and the coupler's memory of each (the file one
 # rank writes), and a restart on any rank count divides them anew. The settling box along
@@ -382,3 +390,9 @@ bridgelb_mpi_divided_restart_test(resolved_quickstart ${CMAKE_SOURCE_DIR}/cases/
   2,4:2x2x1,1 160 1e-8 0.02 AGAIN 0
   SETS output.vtk=false output.particles=false output.grains_csv_interval=0.0025
        simulation.name=resolved_quickstart)
+# ... and with the mud's temperature (temperatures within 3e-5 K, as
+# mpi.divided_resolved_quickstart_thermal; measured 9.2e-6 K at 17.5 ms, 1.4e-9 m).
+bridgelb_mpi_divided_restart_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/quickstart.toml
+  2,4:2x2x1,1 160 1e-8 0.02 MAX_DT 3e-5
+  SETS output.vtk=false output.particles=false output.grains_csv_interval=0.0025
+       simulation.name=resolved_quickstart_thermal ${pour_thermal})

@@ -147,6 +147,9 @@ class Heat {
                                       const lbm::Fluid<double>* fluid) const;
     Samples finish_samples(std::span<const Vec3> points, std::span<const double> values,
                            bool viscosity) const;
+    // Where each grain feels the mud: six points 1.5 dx outside a resolved grain (±x, ±y, ±z),
+    // the centre of an unresolved one; `per` points a grain, in the grains' order.
+    std::vector<Vec3> mud_points(const dem::System& dem, bool resolved) const;
     void heat_own_grains(
         dem::System& dem, const lbm::Fluid<double>& fluid, double dt, bool resolved,
         const std::function<std::vector<Vec3>(std::span<const Vec3>)>& fluid_velocities);

@@ -12,7 +12,6 @@
 #include "bridgelb/coupling/heat.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
-#include "bridgelb/parallel/gather.hpp"
 #include "bridgelb/study/monitors.hpp"
 
 namespace bridgelb::app {

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <unordered_map>
 
+#include "bridgelb/app/grain_pieces.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/coupling/heat.hpp"
@@ -308,20 +310,84 @@ void CoupledOutput::write_fluid() {
     if (root_) pvd_->add(st_.time, file, 0);
 }
 
+void CoupledOutput::write_grain_frame_pieces(const Grains& g) {
+    // The clusters and bridges come from rank 0's snapshot of the gathered grains (the contact
+    // graph spans the ranks); every rank gets them by id and writes its own grains, with the
+    // loop's loads, and its contacts as a piece.
+    std::vector<double> labels;  // id, cluster, bridge per grain
+    if (root_) {
+        const study::Snapshot now =
+            study::take_snapshot(p_.frame, g.gathered, g.contacts, bo_, pair_gap_);
+        for (std::size_t i = 0; i < g.gathered.size(); ++i) {
+            const int k = now.bridges.cluster_of[i];
+            const bool in = k >= 0 && now.bridges.in_bridge[i];
+            labels.insert(labels.end(),
+                          {double(g.gathered.id[i]), double(k),
+                           in ? double(now.bridges.clusters[std::size_t(k)].label) : -1.0});
+        }
+    }
+    double count[1] = {double(labels.size())};
+    parallel::broadcast(count);
+    labels.resize(std::size_t(count[0]));
+    parallel::broadcast(labels);
+    std::unordered_map<std::int64_t, std::pair<double, long long>> by_id;
+    for (std::size_t k = 0; k + 3 <= labels.size(); k += 3)
+        by_id[std::int64_t(labels[k])] = {labels[k + 1], (long long)labels[k + 2]};
+    const auto& P = dem_.particles();
+    const std::size_t n = P.size();
+    fh_.resize(n, Vec3::Zero()), th_.resize(n, Vec3::Zero());
+    std::vector<long long> bridge(n, -1);  // every grain held here, copies too (the contacts)
+    const dem::Particles mine = parallel::owned_grains(dem_);
+    std::vector<Vec3> fh, th;
+    std::vector<double> cluster, own_bridge;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto it = by_id.find(P.id[i]);
+        if (it != by_id.end()) bridge[i] = it->second.second;
+        if (P.ghost[i]) continue;
+        fh.push_back(fh_[i]), th.push_back(th_[i]);
+        cluster.push_back(it != by_id.end() ? it->second.first : -1.0);
+        own_bridge.push_back(double(bridge[i]));
+    }
+    dem::ExtraPointData extra;
+    extra.vectors = {{"hydrodynamic_force [N]", fh}, {"hydrodynamic_torque [N m]", th}};
+    extra.scalars = {{"cluster", cluster}, {"bridge", own_bridge}};
+    // The pieces carry the temperatures together or not at all.
+    extra.temperature = parallel::min(std::all_of(mine.temperature.begin(), mine.temperature.end(),
+                                                  [](double t) { return std::isfinite(t); })
+                                          ? 1.0
+                                          : 0.0) > 0 &&
+                        present_ > 0;
+    const std::string file =
+        app::write_grain_pieces(opt_.out_dir, fmt::format("{}_grains_{:08d}", name_, st_.step),
+                                [&](const std::string& path) {
+                                    return dem::write_particles_vtp(path, mine, meta_, extra);
+                                });
+    if (root_) pvd_->add(st_.time, file, 1);
+    if (contacts_) {
+        const std::string cfile = app::write_grain_pieces(
+            opt_.out_dir, fmt::format("{}_contacts_{:08d}", name_, st_.step),
+            [&](const std::string& path) {
+                return dem::write_contacts_vtp(path, dem_, meta_, {{"bridge", bridge}});
+            });
+        if (root_) pvd_->add(st_.time, cfile, 2);
+    }
+}
+
 void CoupledOutput::write_grains() {
     grains_out_.last = st_.step;
     const Grains g = gather();  // divided grains: on rank 0 (collective)
-    if (!root_) return;         // replicated grains: every rank holds them all, rank 0 writes them
+    if (divided_) {
+        meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
+        return write_grain_frame_pieces(g);
+    }
+    if (!root_) return;  // replicated grains: every rank holds them all, rank 0 writes them
     meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
-    const auto& P = particles_of(g);
+    const auto& P = dem_.particles();
     const std::size_t n = P.size();
     fh_.resize(n, Vec3::Zero()), th_.resize(n, Vec3::Zero());
-    const std::vector<Vec3>& fh = divided_ ? g.fh : fh_;
-    const std::vector<Vec3>& th = divided_ ? g.th : th_;
-    const auto& contacts = divided_ ? g.contacts : dem_.contacts();
     // Clusters and bridges of the grains as they are now (the last monitor sample may be of
     // other grains: some injected or gone since), by the study's detector (study/bridges.hpp).
-    const study::Snapshot now = study::take_snapshot(p_.frame, P, contacts, bo_, pair_gap_);
+    const study::Snapshot now = study::take_snapshot(p_.frame, P, dem_.contacts(), bo_, pair_gap_);
     std::vector<double> cluster(n, -1);
     std::vector<long long> bridge(n, -1);  // the bridge's label (its smallest grain id), −1 none
     for (std::size_t i = 0; i < n; ++i) {
@@ -331,22 +397,15 @@ void CoupledOutput::write_grains() {
             bridge[i] = now.bridges.clusters[std::size_t(k)].label;
     }
     dem::ExtraPointData extra;
-    extra.vectors = {{"hydrodynamic_force [N]", fh}, {"hydrodynamic_torque [N m]", th}};
+    extra.vectors = {{"hydrodynamic_force [N]", fh_}, {"hydrodynamic_torque [N m]", th_}};
     extra.scalars = {{"cluster", cluster},
                      {"bridge", std::vector<double>(bridge.begin(), bridge.end())}};
     const std::string file = fmt::format("{}_grains_{:08d}.vtp", name_, st_.step);
-    if (divided_)
-        dem::write_particles_vtp(opt_.out_dir + "/" + file, P, meta_, extra);
-    else
-        dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
+    dem::write_particles_vtp(opt_.out_dir + "/" + file, dem_, meta_, extra);
     pvd_->add(st_.time, file, 1);
     if (contacts_) {
         const std::string cfile = fmt::format("{}_contacts_{:08d}.vtp", name_, st_.step);
-        if (divided_)
-            dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, contacts, n, meta_,
-                                    {{"bridge", bridge}});
-        else
-            dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, dem_, meta_, {{"bridge", bridge}});
+        dem::write_contacts_vtp(opt_.out_dir + "/" + cfile, dem_, meta_, {{"bridge", bridge}});
         pvd_->add(st_.time, cfile, 2);
     }
 }

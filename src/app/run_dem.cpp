@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include <optional>
 
 #include "bridgelb/app/checkpointing.hpp"
+#include "bridgelb/app/grain_pieces.hpp"
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/dem/output.hpp"
 #include "bridgelb/dem/setup.hpp"
@@ -114,18 +116,27 @@ int run_dem_case(const config::Case& c, const RunOptions& opt,
     const std::map<std::string, std::string> meta = {{"bridgelb_version", ::bridgelb::kGitVersion},
                                                      {"case", c.file()}, {"dt_s", fmt::format("{}", setup.dt)}};
     auto write = [&] {
-        const std::string p = fmt::format("{}-particles-{:06d}.vtp", name, frame);
-        const std::string q = fmt::format("{}-contacts-{:06d}.vtp", name, frame);
+        std::string p = fmt::format("{}-particles-{:06d}.vtp", name, frame);
+        std::string q = fmt::format("{}-contacts-{:06d}.vtp", name, frame);
         if (nranks == 1) {
             dem::write_particles_vtp(dir + "/" + p, s, meta);
             dem::write_contacts_vtp(dir + "/" + q, s, meta);
-        } else {  // the ranks' grains gathered on rank 0 into the file one rank writes
-            const auto P = parallel::gather_grains(s);
-            const auto contacts = parallel::gather_contacts(s);
-            if (root) {
-                dem::write_particles_vtp(dir + "/" + p, P, meta);
-                dem::write_contacts_vtp(dir + "/" + q, contacts, P.size(), meta);
-            }
+        } else {  // each rank its own grains and contacts, joined by a .pvtp
+            const auto mine = parallel::owned_grains(s);
+            dem::ExtraPointData extra;  // the pieces carry temperatures together or not at all
+            extra.temperature =
+                parallel::min(std::all_of(mine.temperature.begin(), mine.temperature.end(),
+                                          [](double t) { return std::isfinite(t); })
+                                  ? 1.0
+                                  : 0.0) > 0 &&
+                parallel::sum(std::int64_t(mine.size())) > 0;
+            p = write_grain_pieces(dir, fmt::format("{}-particles-{:06d}", name, frame),
+                                   [&](const std::string& path) {
+                                       return dem::write_particles_vtp(path, mine, meta, extra);
+                                   });
+            q = write_grain_pieces(
+                dir, fmt::format("{}-contacts-{:06d}", name, frame),
+                [&](const std::string& path) { return dem::write_contacts_vtp(path, s, meta); });
         }
         const auto row = reduced(dem::energy_row(s));
         if (root) {

@@ -22,7 +22,6 @@
 #include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/digest.hpp"
-#include "bridgelb/parallel/gather.hpp"
 #include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/version.hpp"
 

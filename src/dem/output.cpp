@@ -1,10 +1,9 @@
-#include <algorithm>
-#include <cmath>
 #include "bridgelb/dem/output.hpp"
 
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
@@ -17,6 +16,8 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "bridgelb/core/error.hpp"
@@ -31,6 +32,33 @@ void add_vec(vtkPointData* pd, const char* name, const std::vector<Vec3>& v) {
     a->SetNumberOfTuples(vtkIdType(v.size()));
     for (std::size_t i = 0; i < v.size(); ++i) a->SetTuple3(vtkIdType(i), v[i].x(), v[i].y(), v[i].z());
     pd->AddArray(a);
+}
+
+std::string xml_type(vtkDataArray* a) {
+    switch (a->GetDataType()) {
+        case VTK_DOUBLE:
+            return "Float64";
+        case VTK_FLOAT:
+            return "Float32";
+        case VTK_INT:
+            return "Int32";
+        case VTK_UNSIGNED_CHAR:
+            return "UInt8";
+        default:
+            return a->GetDataTypeSize() == 8 ? "Int64" : "Int32";  // vtkTypeInt64Array
+    }
+}
+
+PolyArrays arrays_of(vtkPolyData* pd) {
+    PolyArrays out;
+    auto list = [](vtkDataSetAttributes* d, std::vector<PolyArrays::Array>& to) {
+        for (int k = 0; k < d->GetNumberOfArrays(); ++k)
+            if (vtkDataArray* a = d->GetArray(k))
+                to.push_back({a->GetName(), xml_type(a), a->GetNumberOfComponents()});
+    };
+    list(pd->GetPointData(), out.point);
+    list(pd->GetCellData(), out.cell);
+    return out;
 }
 
 void write(const std::string& path, vtkPolyData* pd, const std::map<std::string, std::string>& meta) {
@@ -54,14 +82,15 @@ void write(const std::string& path, vtkPolyData* pd, const std::map<std::string,
 
 }  // namespace
 
-void write_particles_vtp(const std::string& path, const System& s, const std::map<std::string, std::string>& meta,
-                         const ExtraPointData& extra) {
-    write_particles_vtp(path, s.particles(), meta, extra);
+PolyArrays write_particles_vtp(const std::string& path, const System& s,
+                               const std::map<std::string, std::string>& meta,
+                               const ExtraPointData& extra) {
+    return write_particles_vtp(path, s.particles(), meta, extra);
 }
 
-void write_particles_vtp(const std::string& path, const Particles& P,
-                         const std::map<std::string, std::string>& meta,
-                         const ExtraPointData& extra) {
+PolyArrays write_particles_vtp(const std::string& path, const Particles& P,
+                               const std::map<std::string, std::string>& meta,
+                               const ExtraPointData& extra) {
     const vtkIdType n = vtkIdType(P.size());
     vtkNew<vtkPoints> pts;
     pts->SetDataTypeToDouble();
@@ -92,7 +121,10 @@ void write_particles_vtp(const std::string& path, const Particles& P,
     add_vec(d, "angular_velocity", P.w);
     add_vec(d, "force", P.f);
     // Grain temperatures, when a thermal field gives every grain one (never NaN on disk).
-    if (n > 0 && std::all_of(P.temperature.begin(), P.temperature.end(), [](double t) { return std::isfinite(t); })) {
+    const bool temperature =
+        extra.temperature.value_or(n > 0 && std::all_of(P.temperature.begin(), P.temperature.end(),
+                                                        [](double t) { return std::isfinite(t); }));
+    if (temperature) {
         vtkNew<vtkDoubleArray> T;
         T->SetName("temperature [K]");
         for (double t : P.temperature) T->InsertNextValue(t);
@@ -108,15 +140,18 @@ void write_particles_vtp(const std::string& path, const Particles& P,
         d->AddArray(a);
     }
     write(path, pd, meta);
+    return arrays_of(pd);
 }
 
-void write_contacts_vtp(const std::string& path, const System& s,
-                        const std::map<std::string, std::string>& meta, const GrainLabels& labels) {
-    write_contacts_vtp(path, s.contacts(), s.particles().size(), meta, labels);
+PolyArrays write_contacts_vtp(const std::string& path, const System& s,
+                              const std::map<std::string, std::string>& meta,
+                              const GrainLabels& labels) {
+    return write_contacts_vtp(path, s.contacts(), s.particles().size(), meta, labels);
 }
 
-void write_contacts_vtp(const std::string& path, const std::vector<ContactInfo>& cs, std::size_t n,
-                        const std::map<std::string, std::string>& meta, const GrainLabels& labels) {
+PolyArrays write_contacts_vtp(const std::string& path, const std::vector<ContactInfo>& cs,
+                              std::size_t n, const std::map<std::string, std::string>& meta,
+                              const GrainLabels& labels) {
     vtkNew<vtkPoints> pts;
     pts->SetDataTypeToDouble();
     vtkNew<vtkCellArray> lines;
@@ -155,6 +190,37 @@ void write_contacts_vtp(const std::string& path, const std::vector<ContactInfo>&
     cd->AddArray(fn), cd->AddArray(ft), cd->AddArray(coh), cd->AddArray(wall);
     for (auto& a : lab) cd->AddArray(a);
     write(path, pd, meta);
+    return arrays_of(pd);
+}
+
+void write_pvtp(const std::string& path, const PolyArrays& arrays,
+                const std::vector<std::string>& pieces) {
+    std::string x =
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PPolyData\" version=\"1.0\" "
+        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PPolyData GhostLevel=\"0\">\n";
+    auto declare = [&](const char* tag, const std::vector<PolyArrays::Array>& list) {
+        x += fmt::format("    <{}>\n", tag);
+        for (const auto& a : list)
+            x += fmt::format(
+                "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type,
+                a.name, a.components);
+        x += fmt::format("    </{}>\n", tag);
+    };
+    declare("PPointData", arrays.point);
+    declare("PCellData", arrays.cell);
+    x += "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+         "    </PPoints>\n";
+    for (const auto& p : pieces) x += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+    x += "  </PPolyData>\n</VTKFile>\n";
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp, std::ios::trunc);
+        o << x;
+        if (!o) throw RunError(fmt::format("cannot write '{}' (folder writable? disk full?)", tmp));
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw RunError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
 }
 
 EnergySeries::EnergySeries(const std::string& path, bool append)

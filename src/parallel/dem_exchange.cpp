@@ -517,6 +517,19 @@ void DemExchange::sum_over_holders(const dem::System& s, std::span<double> value
 
 // ---- gathering on rank 0 -----------------------------------------------------------------
 
+namespace {
+// A grain as output reads it: its row, total force and torque.
+void append_grain(dem::Particles& g, const dem::ParticleRow& q, const Vec3& f, const Vec3& t) {
+    g.x.push_back(q.x), g.v.push_back(q.v), g.w.push_back(q.w), g.f.push_back(f), g.t.push_back(t);
+    g.fext.push_back(q.fext), g.text.push_back(q.text);
+    g.r.push_back(q.r), g.m.push_back(q.m), g.inv_m.push_back(1 / q.m);
+    g.inv_i.push_back(1 / (0.4 * q.m * q.r * q.r)), g.r_prog.push_back(q.r_prog);
+    g.temperature.push_back(q.temperature), g.t_active.push_back(q.t_active);
+    g.species.push_back(q.species), g.id.push_back(q.id), g.active.push_back(q.active);
+    g.fixed.push_back(q.fixed), g.ghost.push_back(0), g.coordination.push_back(q.coordination);
+}
+}  // namespace
+
 dem::Particles gather_grains(const dem::System& s) {
     const auto& P = s.particles();
     std::vector<std::byte> mine;
@@ -539,16 +552,15 @@ dem::Particles gather_grains(const dem::System& s) {
     std::sort(all.begin(), all.end(),
               [](const Grain& a, const Grain& b) { return a.row.id < b.row.id; });
     dem::Particles g;
-    for (const auto& [q, f, t] : all) {
-        g.x.push_back(q.x), g.v.push_back(q.v), g.w.push_back(q.w), g.f.push_back(f),
-            g.t.push_back(t);
-        g.fext.push_back(q.fext), g.text.push_back(q.text);
-        g.r.push_back(q.r), g.m.push_back(q.m), g.inv_m.push_back(1 / q.m);
-        g.inv_i.push_back(1 / (0.4 * q.m * q.r * q.r)), g.r_prog.push_back(q.r_prog);
-        g.temperature.push_back(q.temperature), g.t_active.push_back(q.t_active);
-        g.species.push_back(q.species), g.id.push_back(q.id), g.active.push_back(q.active);
-        g.fixed.push_back(q.fixed), g.ghost.push_back(0), g.coordination.push_back(q.coordination);
-    }
+    for (const auto& [q, f, t] : all) append_grain(g, q, f, t);
+    return g;
+}
+
+dem::Particles owned_grains(const dem::System& s) {
+    const auto& P = s.particles();
+    dem::Particles g;
+    for (std::size_t i = 0; i < P.size(); ++i)
+        if (!P.ghost[i]) append_grain(g, s.row(i), P.f[i], P.t[i]);
     return g;
 }
 

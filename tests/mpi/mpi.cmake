@@ -262,6 +262,17 @@ add_test(NAME mpi.unresolved_frames
 set_tests_properties(mpi.unresolved_frames PROPERTIES LABELS mpi TIMEOUT 120 PASS_REGULAR_EXPRESSION "_p1.vti\n2\n3\n"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 
+# Divided grains' frames: each rank writes its own grains and contacts as a piece, joined by a
+# .pvtp that the series lists (the clusters and bridges from rank 0's snapshot of all grains).
+# The pour to 50 ms on 2 ranks against one, read as ParaView reads them (vtkXMLPPolyDataReader,
+# tools/compare_dem_frames.py): the same grains and labels, positions within 1e-9 m to 25 ms
+# (as mpi.divided_unresolved_pour), and the bridge of 48 ms in the last frame.
+add_test(NAME mpi.divided_unresolved_frames
+         COMMAND sh -c "rm -rf ${MPI_WORK}/divided_frames && $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_pour.toml --set simulation.end_time=0.05 --set output.vtk=true --set output.particles=true --set output.interval=0.0125 --out ${MPI_WORK}/divided_frames/one --quiet > /dev/null && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_pour.toml --grains divided --set simulation.end_time=0.05 --set output.vtk=true --set output.particles=true --set output.interval=0.0125 --out ${MPI_WORK}/divided_frames/two --quiet > /dev/null && grep -c '_p1.vtp' ${MPI_WORK}/divided_frames/two/unresolved_pour_grains_00000320.pvtp && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/compare_dem_frames.py ${MPI_WORK}/divided_frames/one/unresolved_pour.pvd ${MPI_WORK}/divided_frames/two/unresolved_pour.pvd --max-dx 1e-9 --until 0.025 && echo frames-agree")
+set_tests_properties(mpi.divided_unresolved_frames PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  PASS_REGULAR_EXPRESSION "(^|\n)1\n.*t = 0.05 s  grains [0-9]+  max[^\n]*in bridges [1-9][0-9]*/[1-9].*frames-agree"
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+
 # GoogleTest cases that run on several ranks (tests/mpi/unit/: the divided grains' per-grain
 # exchanges), on 2 and 4 ranks; each rank checks its share and any failing rank fails the run.
 file(GLOB BRIDGELB_MPI_UNIT_TESTS CONFIGURE_DEPENDS ${MPI_DIR}/unit/*.cpp)

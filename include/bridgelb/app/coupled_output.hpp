@@ -94,6 +94,7 @@ class CoupledOutput {
     long long other_out() const;
     void write_fluid();
     void write_grains();  // the grain frame and its contacts
+    void write_grain_frame_pieces(const Grains& g);  // divided grains: one piece per rank
     void write_grains_csv();
 
     /// One output's switch, interval (steps; 0: only the first and the last) and the step it

@@ -6,6 +6,7 @@
 // and contact counts. Files are written through a temporary name and renamed.
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,17 +19,35 @@ namespace bridgelb::dem {
 struct ExtraPointData {
     std::vector<std::pair<std::string, std::vector<Vec3>>> vectors;
     std::vector<std::pair<std::string, std::vector<double>>> scalars;
+    /// Whether the grains' temperatures are written. Unset: when every grain has a finite one
+    /// (never NaN on disk); the pieces of one frame on MPI ranks decide it together, so that
+    /// every piece carries the arrays the .pvtp declares.
+    std::optional<bool> temperature;
 };
 
-/// metadata: run parameters and version, stored as field data.
-void write_particles_vtp(const std::string& path, const System& s,
-                         const std::map<std::string, std::string>& metadata = {},
-                         const ExtraPointData& extra = {});
+/// The arrays of a poly-data file, each (name, VTK XML type such as "Float64", components):
+/// what the .pvtp that joins the pieces of a frame declares (write_pvtp).
+struct PolyArrays {
+    struct Array {
+        std::string name, type;
+        int components = 1;
+    };
+    std::vector<Array> point, cell;
+};
+
+/// metadata: run parameters and version, stored as field data. Returns the arrays written.
+PolyArrays write_particles_vtp(const std::string& path, const System& s,
+                               const std::map<std::string, std::string>& metadata = {},
+                               const ExtraPointData& extra = {});
 /// The same from particle arrays (x, v, w, f, r, id, species, coordination, active,
-/// temperature are read): the grains of several ranks gathered on one.
-void write_particles_vtp(const std::string& path, const Particles& p,
-                         const std::map<std::string, std::string>& metadata = {},
-                         const ExtraPointData& extra = {});
+/// temperature are read): the grains of several ranks gathered on one, or one rank's piece.
+PolyArrays write_particles_vtp(const std::string& path, const Particles& p,
+                               const std::map<std::string, std::string>& metadata = {},
+                               const ExtraPointData& extra = {});
+/// The PPolyData file (VTK XML "Parallel File Formats") that joins the piece files of one
+/// frame (names relative to it), each written with `arrays`: ParaView opens it as one data set.
+void write_pvtp(const std::string& path, const PolyArrays& arrays,
+                const std::vector<std::string>& pieces);
 /// Per-grain labels a coupling puts on the contacts, e.g. the bridge each grain belongs to
 /// (−1: none): a contact carries the label its grains share (a wall contact: its grain's), −1
 /// when they differ.
@@ -37,13 +56,14 @@ using GrainLabels = std::vector<std::pair<std::string, std::vector<long long>>>;
 /// Cell arrays: normal_force (N, > 0 compressive, cohesion included), tangential_force (N, the
 /// vector on the first grain), cohesive (1 where the cohesion law acts), wall (−1: a grain pair,
 /// else the wall index), then each of `labels`.
-void write_contacts_vtp(const std::string& path, const System& s,
-                        const std::map<std::string, std::string>& metadata = {},
-                        const GrainLabels& labels = {});
+PolyArrays write_contacts_vtp(const std::string& path, const System& s,
+                              const std::map<std::string, std::string>& metadata = {},
+                              const GrainLabels& labels = {});
 /// The same from a contact list of `grains` grains (labels index them by ContactInfo::i, j).
-void write_contacts_vtp(const std::string& path, const std::vector<ContactInfo>& contacts,
-                        std::size_t grains, const std::map<std::string, std::string>& metadata = {},
-                        const GrainLabels& labels = {});
+PolyArrays write_contacts_vtp(const std::string& path, const std::vector<ContactInfo>& contacts,
+                              std::size_t grains,
+                              const std::map<std::string, std::string>& metadata = {},
+                              const GrainLabels& labels = {});
 
 /// One row of the energy series; energy_row(s) is a System's own, and a run on several ranks
 /// adds its ranks' rows (parallel reductions) before writing it.

@@ -139,6 +139,9 @@ class DemExchange final : public dem::Exchange {
 /// grains are in insertion order, which is id order), total forces included; the other ranks
 /// get none. Collective.
 dem::Particles gather_grains(const dem::System& s);
+/// This rank's own grains (not its copies), in its order, as gather_grains lays them out: the
+/// rank's piece of a grain frame.
+dem::Particles owned_grains(const dem::System& s);
 /// The whole system's state on rank 0, as one rank exports it (dem/state.hpp): the owned
 /// grains of every rank in id order (one rank's order: insertion order), their contact forces,
 /// and every touching contact's springs once, keyed (smaller id, larger id) and sorted, with

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "bridgelb/io/vtk_image.hpp"
 #include "bridgelb/parallel/comm.hpp"
 
 namespace bridgelb::app {
@@ -18,7 +19,7 @@ std::string write_grain_pieces(
     if (parallel::rank() == 0) {
         std::vector<std::string> pieces;
         for (int r = 0; r < parallel::size(); ++r) pieces.push_back(piece(r));
-        dem::write_pvtp(dir + "/" + index, arrays, pieces);
+        io::write_pvtp(dir + "/" + index, arrays, pieces);
     }
     return index;
 }

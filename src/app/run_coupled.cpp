@@ -24,6 +24,7 @@
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
 #include "bridgelb/coupling/heat.hpp"
+#include "bridgelb/dem/follow_ids.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/dem_exchange.hpp"
 
@@ -68,17 +69,11 @@ EndCriteria end_criteria(const config::Case& c, const CoupledSetup& p) {
     return e;
 }
 
-// Per-grain values laid out as the grains `from` (their ids), laid out anew as the grains `to`:
-// a grain not among `from` gets zero.
+// Per-grain loads laid out as the grains `from`, laid out anew as the grains `to` (a grain new
+// here gets zero).
 void follow_ids(std::span<const std::int64_t> from, std::span<const std::int64_t> to,
                 std::vector<Vec3>& values) {
-    if (std::equal(from.begin(), from.end(), to.begin(), to.end())) return;
-    std::unordered_map<std::int64_t, std::size_t> at;
-    for (std::size_t k = 0; k < from.size() && k < values.size(); ++k) at.emplace(from[k], k);
-    std::vector<Vec3> out(to.size(), Vec3::Zero());
-    for (std::size_t i = 0; i < to.size(); ++i)
-        if (const auto it = at.find(to[i]); it != at.end()) out[i] = values[it->second];
-    values = std::move(out);
+    dem::follow_ids(from, to, values, Vec3::Zero().eval());
 }
 
 // --grains divided: each rank keeps the grains whose centre lies in its block of the lattice,

@@ -22,6 +22,7 @@
 #include "bridgelb/coupling/coupler.hpp"
 #include "bridgelb/coupling/decomposed_fluid.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/dem/follow_ids.hpp"
 #include "bridgelb/ibm/coupling.hpp"
 #include "bridgelb/ibm/hydrodynamic_radius.hpp"
 #include "bridgelb/ibm/lubrication_loads.hpp"
@@ -330,24 +331,28 @@ class ResolvedCoupler final : public Coupler {
     // out anew, so the enclosed momenta of the last step follow each grain by its id; every
     // rank holding a grain computes the same (the sums are completed among them), and a copy
     // new here takes its owner's.
-    void follow_enclosed(const dem::System& dem) {
-        const auto& ids = dem.particles().id;
+    // The enclosed momenta of the last step (laid out as enclosed_ids_) for the grains `ids`,
+    // linear then angular, 6 a grain; zero for a grain new here.
+    std::vector<double> enclosed_by_id(std::span<const std::int64_t> ids) const {
         const auto& L = cp_.enclosed_momentum();
         const auto& A = cp_.enclosed_angular_momentum();
+        std::vector<double> flat(6 * ids.size(), 0.0);
+        if (L.size() != enclosed_ids_.size() || A.size() != L.size()) return flat;
+        const auto place = dem::places_by_id(enclosed_ids_, ids);
+        for (std::size_t i = 0; i < ids.size(); ++i)
+            if (place[i] >= 0)
+                for (std::size_t a = 0; a < 3; ++a)
+                    flat[6 * i + a] = L[std::size_t(place[i])][a],
+                                 flat[6 * i + 3 + a] = A[std::size_t(place[i])][a];
+        return flat;
+    }
+
+    void follow_enclosed(const dem::System& dem) {
+        const auto& ids = dem.particles().id;
         // (collective: every rank copies when any rank's grains moved)
         if (!grain_ranks_->any(ids != enclosed_ids_)) return;
-        const bool known = L.size() == enclosed_ids_.size() && A.size() == L.size();
-        std::unordered_map<std::int64_t, std::size_t> at;
-        if (known)
-            for (std::size_t k = 0; k < enclosed_ids_.size(); ++k) at.emplace(enclosed_ids_[k], k);
         const std::size_t n = ids.size();
-        std::vector<double> flat(6 * n, 0.0);
-        for (std::size_t i = 0; i < n; ++i)
-            if (const auto it = at.find(ids[i]); it != at.end())
-                for (int a = 0; a < 3; ++a)
-                    flat[6 * i + std::size_t(a)] = L[it->second][std::size_t(a)],
-                                      flat[6 * i + 3 + std::size_t(a)] =
-                                          A[it->second][std::size_t(a)];
+        std::vector<double> flat = enclosed_by_id(ids);
         grain_ranks_->copy_to_ghosts(dem, flat, 6);
         std::vector<ibm::V3> lin(n), ang(n);
         for (std::size_t i = 0; i < n; ++i)
@@ -413,16 +418,7 @@ class ResolvedCoupler final : public Coupler {
         if (grain_ranks_) {
             // The momenta are laid out as the grains of the last step (enclosed_ids_); a list
             // build since may have moved grains: each owned grain's by its id.
-            std::unordered_map<std::int64_t, std::size_t> at;
-            if (L.size() == enclosed_ids_.size() && A.size() == L.size())
-                for (std::size_t k = 0; k < enclosed_ids_.size(); ++k)
-                    at.emplace(enclosed_ids_[k], k);
-            const auto& ids = dem_->particles().id;
-            std::vector<double> mine(6 * ids.size(), 0.0);
-            for (std::size_t i = 0; i < ids.size(); ++i)
-                if (const auto it = at.find(ids[i]); it != at.end())
-                    for (std::size_t a = 0; a < 3; ++a)
-                        mine[6 * i + a] = L[it->second][a], mine[6 * i + 3 + a] = A[it->second][a];
+            const std::vector<double> mine = enclosed_by_id(dem_->particles().id);
             const auto all = parallel::gather_by_id(*dem_, mine, 6);
             for (std::size_t k = 0; k + 6 <= all.size(); k += 6) {
                 lin->insert(lin->end(), all.begin() + std::ptrdiff_t(k),
@@ -440,13 +436,7 @@ class ResolvedCoupler final : public Coupler {
             g.write("mass0", std::span<const double>(&mass0_, 1));
         };
     }
-    void save_block(io::h5::Location& g) const override {
-        auto fluid = g.has("fluid") ? g.group("fluid") : g.create_group("fluid");
-        if (decomposed())
-            io::save_fluid(fluid, *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
-        else
-            io::save_fluid(fluid, *fs_.fluid);
-    }
+    void save_block(io::h5::Location& g) const override { save_fluid_block(fs_, g); }
     void load_state(const io::h5::Location& g) override {
         if (decomposed())
             io::load_fluid(g.group("fluid"), *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);

@@ -12,6 +12,7 @@
 #include "bridgelb/core/error.hpp"
 #include "bridgelb/coupling/decomposed_fluid.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/dem/follow_ids.hpp"
 #include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/field_halo.hpp"
@@ -263,13 +264,7 @@ class UnresolvedCoupler final : public Coupler {
             divided_ ? gathered_memory() : GrainMemory{vprev_, fprev_, have_prev_});
         return [this, clamped, memory](io::h5::Location& g) { write_state(g, clamped, *memory); };
     }
-    void save_block(io::h5::Location& g) const override {
-        auto fluid = g.has("fluid") ? g.group("fluid") : g.create_group("fluid");
-        if (decomposed())
-            io::save_fluid(fluid, *fs_.fluid, fs_.decomposition.global(), fs_.block.lo);
-        else
-            io::save_fluid(fluid, *fs_.fluid);
-    }
+    void save_block(io::h5::Location& g) const override { save_fluid_block(fs_, g); }
 
     void load_state(const io::h5::Location& g) override {
         if (decomposed())
@@ -318,22 +313,20 @@ class UnresolvedCoupler final : public Coupler {
     // to since before_fluid has it; the memory is invalid when any owner lacks a grain's.
     GrainMemory gathered_memory() const {
         const auto& P = dem_->particles();
-        std::unordered_map<std::int64_t, std::size_t> at;
         bool valid =
             have_prev_ && vprev_.size() == prev_id_.size() && fprev_.size() == prev_id_.size();
-        if (valid)
-            for (std::size_t k = 0; k < prev_id_.size(); ++k) at.emplace(prev_id_[k], k);
+        const auto place = valid ? dem::places_by_id(prev_id_, P.id) : std::vector<int>{};
         std::vector<double> mine(6 * P.size(), 0.0);  // v, F per grain (the owned ones taken)
         for (std::size_t i = 0; i < P.size() && valid; ++i) {
             if (P.ghost[i]) continue;
-            const auto it = at.find(P.id[i]);
-            if (it == at.end()) {
+            if (place[i] < 0) {
                 valid = false;
                 break;
             }
+            const std::size_t k = std::size_t(place[i]);
             for (int a = 0; a < 3; ++a)
-                mine[6 * i + std::size_t(a)] = vprev_[it->second][a],
-                             mine[6 * i + 3 + std::size_t(a)] = fprev_[it->second][a];
+                mine[6 * i + std::size_t(a)] = vprev_[k][a],
+                             mine[6 * i + 3 + std::size_t(a)] = fprev_[k][a];
         }
         valid = parallel::min(valid ? 1.0 : 0.0) > 0;
         const auto all = parallel::gather_by_id(*dem_, mine, 6);
@@ -437,13 +430,7 @@ class UnresolvedCoupler final : public Coupler {
         // Divided grains move between ranks at the DEM's list builds: the last step's velocity
         // and load follow a grain by its id (one that just arrived has none here).
         std::vector<int> prev_at;
-        if (divided_ && have_prev_ && prev_id_ != p.id) {
-            std::unordered_map<std::int64_t, int> at;
-            for (std::size_t k = 0; k < prev_id_.size(); ++k) at.emplace(prev_id_[k], int(k));
-            prev_at.assign(n, -1);
-            for (std::size_t i = 0; i < n; ++i)
-                if (auto it = at.find(p.id[i]); it != at.end()) prev_at[i] = it->second;
-        }
+        if (divided_ && have_prev_ && prev_id_ != p.id) prev_at = dem::places_by_id(prev_id_, p.id);
         const double dx = conv_.dx(), mscale = 1.0 / (conv_.density() * dx * dx * dx);
         const double fscale = conv_.to_si_force(1.0);
         xl_.resize(n), vl_.resize(n), other_.resize(n), dl_.resize(n), ml_.resize(n),

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridgelb/io/checkpoint.hpp"
 #include "bridgelb/parallel/comm.hpp"
 #include "bridgelb/parallel/digest.hpp"
 
@@ -44,6 +45,14 @@ lbm::Health health_of(const FluidSetup& fs, double u_limit) {
             return out;
         }
     return {};
+}
+
+void save_fluid_block(const FluidSetup& fs, io::h5::Location& g) {
+    auto fluid = g.has("fluid") ? g.group("fluid") : g.create_group("fluid");
+    if (decomposed(fs))
+        io::save_fluid(fluid, *fs.fluid, fs.decomposition.global(), fs.block.lo);
+    else
+        io::save_fluid(fluid, *fs.fluid);
 }
 
 std::optional<std::array<int, 3>> fluid_cell_at(const FluidSetup& fs, const Vec3& origin, double dx,

@@ -193,36 +193,6 @@ PolyArrays write_contacts_vtp(const std::string& path, const std::vector<Contact
     return arrays_of(pd);
 }
 
-void write_pvtp(const std::string& path, const PolyArrays& arrays,
-                const std::vector<std::string>& pieces) {
-    std::string x =
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PPolyData\" version=\"1.0\" "
-        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PPolyData GhostLevel=\"0\">\n";
-    auto declare = [&](const char* tag, const std::vector<PolyArrays::Array>& list) {
-        x += fmt::format("    <{}>\n", tag);
-        for (const auto& a : list)
-            x += fmt::format(
-                "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type,
-                a.name, a.components);
-        x += fmt::format("    </{}>\n", tag);
-    };
-    declare("PPointData", arrays.point);
-    declare("PCellData", arrays.cell);
-    x += "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
-         "    </PPoints>\n";
-    for (const auto& p : pieces) x += fmt::format("    <Piece Source=\"{}\"/>\n", p);
-    x += "  </PPolyData>\n</VTKFile>\n";
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream o(tmp, std::ios::trunc);
-        o << x;
-        if (!o) throw RunError(fmt::format("cannot write '{}' (folder writable? disk full?)", tmp));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw RunError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-}
-
 EnergySeries::EnergySeries(const std::string& path, bool append)
     : f_(path, append ? std::ios::app : std::ios::trunc) {
     if (!f_) throw RunError("cannot write " + path);

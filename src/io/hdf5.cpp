@@ -131,6 +131,11 @@ void write_box_dataset(hid_t loc, const std::string& where, const std::string& n
     }
 }
 
+Handle open_file(const std::string& path, unsigned flags) {
+    quiet();
+    return Handle(H5Fopen(path.c_str(), flags, H5P_DEFAULT), Handle::Kind::file);
+}
+
 herr_t collect_link(hid_t, const char* name, const H5L_info_t*, void* out) {
     static_cast<std::vector<std::string>*>(out)->emplace_back(name);
     return 0;
@@ -379,7 +384,7 @@ File File::open(const std::string& path) {
             "'{}' is not an HDF5 file (empty, truncated at the start, or another format): "
             "give a checkpoint written by bridgelb",
             path));
-    Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::Kind::file);
+    Handle f = open_file(path, H5F_ACC_RDONLY);
     if (!f.valid())
         throw InputError(fmt::format(
             "'{}' cannot be opened as HDF5 (truncated or damaged, e.g. copied while it was "
@@ -389,8 +394,7 @@ File File::open(const std::string& path) {
 }
 
 File File::open_for_update(const std::string& path) {
-    quiet();
-    Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), Handle::Kind::file);
+    Handle f = open_file(path, H5F_ACC_RDWR);
     if (!f.valid())
         throw RunError(fmt::format(
             "cannot open HDF5 file '{}' for writing: is the folder writable and shared by every "

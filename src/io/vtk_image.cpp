@@ -17,6 +17,20 @@
 #include "bridgelb/core/error.hpp"
 
 namespace bridgelb::io {
+namespace {
+// Through a temporary name and a rename, so a reader never sees half a file.
+void write_text_atomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp, std::ios::trunc);
+        o << text;
+        if (!o) throw RunError(fmt::format("cannot write '{}' (folder writable? disk full?)", tmp));
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw RunError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+}
+}  // namespace
 
 void write_vti(const std::string& path, const ImageData& img) {
     const std::size_t n = std::size_t(img.nx) * img.ny * img.nz;
@@ -91,15 +105,30 @@ void write_pvti(const std::string& path, const ImageData& like, int nx, int ny, 
                          p.first[0] + p.n[0], p.first[1], p.first[1] + p.n[1], p.first[2],
                          p.first[2] + p.n[2], p.file);
     x += "  </PImageData>\n</VTKFile>\n";
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream o(tmp, std::ios::trunc);
-        o << x;
-        if (!o) throw RunError(fmt::format("cannot write '{}' (folder writable? disk full?)", tmp));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw RunError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+    write_text_atomically(path, x);
+}
+
+void write_pvtp(const std::string& path, const dem::PolyArrays& arrays,
+                const std::vector<std::string>& pieces) {
+    // PPolyData: the point and cell arrays' declarations, the points' type, one Piece per file.
+    std::string x =
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PPolyData\" version=\"1.0\" "
+        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PPolyData GhostLevel=\"0\">\n";
+    auto declare = [&](const char* tag, const std::vector<dem::PolyArrays::Array>& list) {
+        x += fmt::format("    <{}>\n", tag);
+        for (const auto& a : list)
+            x += fmt::format(
+                "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type,
+                a.name, a.components);
+        x += fmt::format("    </{}>\n", tag);
+    };
+    declare("PPointData", arrays.point);
+    declare("PCellData", arrays.cell);
+    x += "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+         "    </PPoints>\n";
+    for (const auto& p : pieces) x += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+    x += "  </PPolyData>\n</VTKFile>\n";
+    write_text_atomically(path, x);
 }
 
 }  // namespace bridgelb::io

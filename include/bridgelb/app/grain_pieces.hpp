@@ -1,6 +1,6 @@
 #pragma once
 // Grain frames on MPI ranks: each rank writes its own grains (or its contacts) as one piece,
-// STEM_pRANK.vtp, and rank 0 the STEM.pvtp that joins them (dem::write_pvtp), which the .pvd
+// STEM_pRANK.vtp, and rank 0 the STEM.pvtp that joins them (io::write_pvtp), which the .pvd
 // series lists; ParaView opens the frame as one data set, and no rank writes another's grains.
 #include <functional>
 #include <string>

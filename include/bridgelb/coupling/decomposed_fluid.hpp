@@ -14,6 +14,7 @@
 
 #include "bridgelb/core/vec3.hpp"
 #include "bridgelb/coupling/fluid_setup.hpp"
+#include "bridgelb/io/hdf5.hpp"
 #include "bridgelb/lbm/fluid.hpp"
 #include "bridgelb/parallel/halo.hpp"
 #include "bridgelb/units/converter.hpp"
@@ -45,6 +46,10 @@ std::vector<Vec3> velocities_at(const FluidSetup& fs, const Vec3& origin, double
                                 std::span<const Vec3> points,
                                 const std::function<Vec3(const std::array<int, 3>&)>& velocity_of,
                                 bool exchange = true);
+
+/// This rank's block of the fluid into the checkpoint group's "fluid" (created by the first
+/// block): io::save_fluid with the block's place in the lattice (Coupler::save_block).
+void save_fluid_block(const FluidSetup& fs, io::h5::Location& group);
 
 /// The summary's populations digest (equal across rank counts when the populations are, bit
 /// for bit) and, on ranks, the rank grid and the halo's bytes and seconds per step (the halo

@@ -26,7 +26,7 @@ struct ExtraPointData {
 };
 
 /// The arrays of a poly-data file, each (name, VTK XML type such as "Float64", components):
-/// what the .pvtp that joins the pieces of a frame declares (write_pvtp).
+/// what the .pvtp that joins the pieces of a frame declares (io::write_pvtp).
 struct PolyArrays {
     struct Array {
         std::string name, type;
@@ -44,10 +44,6 @@ PolyArrays write_particles_vtp(const std::string& path, const System& s,
 PolyArrays write_particles_vtp(const std::string& path, const Particles& p,
                                const std::map<std::string, std::string>& metadata = {},
                                const ExtraPointData& extra = {});
-/// The PPolyData file (VTK XML "Parallel File Formats") that joins the piece files of one
-/// frame (names relative to it), each written with `arrays`: ParaView opens it as one data set.
-void write_pvtp(const std::string& path, const PolyArrays& arrays,
-                const std::vector<std::string>& pieces);
 /// Per-grain labels a coupling puts on the contacts, e.g. the bridge each grain belongs to
 /// (−1: none): a contact carries the label its grains share (a wall contact: its grain's), −1
 /// when they differ.

@@ -1,11 +1,15 @@
 #pragma once
 // VTK XML image data (.vti) through the VTK library: compressed binary, SI units, one value
-// per cell (cell data), with the case text, the git version and the units as field data.
+// per cell (cell data), with the case text, the git version and the units as field data; and
+// the parallel index files that join one frame's pieces written on MPI ranks (.pvti for the
+// fluid's images, .pvtp for the grains' poly data).
 #include <cstdint>
 #include <map>
 #include <span>
 #include <string>
 #include <vector>
+
+#include "bridgelb/dem/output.hpp"
 
 namespace bridgelb::io {
 
@@ -41,5 +45,10 @@ struct ImagePiece {
 /// arrays' names and components (its values are not read). Atomic like write_vti.
 void write_pvti(const std::string& path, const ImageData& like, int nx, int ny, int nz,
                 const std::vector<ImagePiece>& pieces);
+/// The parallel poly data (.pvtp, VTK's PPolyData XML format) that joins piece files (names
+/// relative to it), each written with `arrays` (dem::write_particles_vtp and
+/// write_contacts_vtp return them): ParaView opens it as one data set. Atomic like write_vti.
+void write_pvtp(const std::string& path, const dem::PolyArrays& arrays,
+                const std::vector<std::string>& pieces);
 
 }  // namespace bridgelb::io

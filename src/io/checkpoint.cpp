@@ -120,7 +120,12 @@ FluidCells<Real> fluid_cells(const lbm::Fluid<Real>& fl) {
     for (int z = 0; z < c.n[2]; ++z)
         for (int y = 0; y < c.n[1]; ++y)
             for (int x = 0; x < c.n[0]; ++x)
-                for (int q = 0; q < Q; ++q) c.populations[k++] = fl.stored_population(q, x, y, z);
+                for (int q = 0; q < Q; ++q)
+                    // A solid cell's slots hold what streaming left there, which no step reads
+                    // and which depends on the rank blocks (a cut's neighbour writes its halo
+                    // instead): stored as 0, so every rank grid writes the same file.
+                    c.populations[k++] =
+                        fl.is_fluid(x, y, z) ? fl.stored_population(q, x, y, z) : Real(0);
     c.viscosity = fl.local_viscosity();
     c.force.assign(fl.force_field().begin(), fl.force_field().end());
     if (fl.porous()) {

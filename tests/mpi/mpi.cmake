@@ -256,6 +256,14 @@ bridgelb_mpi_restart_test(resolved_quickstart_thermal ${CMAKE_SOURCE_DIR}/cases/
   STAGES 2 4:2x2x1 1 AGAIN 0 DIGEST populations_digest grains_digest SUMMARY_KEYS grains
   SETS simulation.end_time=0 output.vtk=false output.particles=false simulation.name=resolved_quickstart_thermal ${pour_thermal})
 
+# A checkpoint is the file one rank writes, whatever the rank grid: each rank writes its
+# block's part of the lattice's datasets in turn (solid cells as 0), so the pipe's /fluid part
+# written on 4 ranks (2x2x1) is bitwise the one-rank file's.
+add_test(NAME mpi.checkpoint_any_ranks
+         COMMAND sh -c "rm -rf ${MPI_WORK}/checkpoint_any_ranks && $<TARGET_FILE:bridgelb> run ${MPI_DIR}/pipe.toml --threads 1 --set simulation.steps=100 --set checkpoint.every_steps=100 --out ${MPI_WORK}/checkpoint_any_ranks/one --quiet > /dev/null && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 4 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/pipe.toml --threads 1 --ranks-grid 2x2x1 --set simulation.steps=100 --set checkpoint.every_steps=100 --out ${MPI_WORK}/checkpoint_any_ranks/four --quiet > /dev/null && $<TARGET_FILE:bridgelb> checkpoint compare ${MPI_WORK}/checkpoint_any_ranks/one/checkpoints/pipe_step0000000100.h5 ${MPI_WORK}/checkpoint_any_ranks/four/checkpoints/pipe_step0000000100.h5 --part fluid")
+set_tests_properties(mpi.checkpoint_any_ranks PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+
 # The fluid frames on ranks: one piece per rank joined by a .pvti that the series lists.
 add_test(NAME mpi.unresolved_frames
          COMMAND sh -c "rm -rf ${MPI_WORK}/unresolved_frames && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:bridgelb> run ${MPI_DIR}/unresolved_settling.toml --set output.vtk=true --set output.interval=0.06 --out ${MPI_WORK}/unresolved_frames --quiet > /dev/null && cd ${MPI_WORK}/unresolved_frames && ls unresolved_settling_fluid_00000288_p0.vti unresolved_settling_fluid_00000288_p1.vti && grep -c '<Piece ' unresolved_settling_fluid_00000288.pvti && grep -c 'fluid_[0-9]*.pvti' unresolved_settling.pvd")

@@ -7,7 +7,8 @@
 //   /                 attributes format, complete ("yes", written last), mode
 //   /driver           step, time, RNG streams (std::mt19937_64 text), monitors (JSON), the case
 //                     text, its overrides, its identity hash and key values, the bridgelb version
-//   /fluid            cell_populations (f*_q of every interior cell as stored, [cell][q], x
+//   /fluid            cell_populations (f*_q of every interior cell as stored, solid cells 0,
+//   [cell][q], x
 //                     fastest: FluidCells, independent of the AA parity and of rank blocks),
 //                     local_viscosity (the ν each cell relaxes with next; empty when
 //                     Newtonian), force_field (a coupling's per-cell force; empty when off),

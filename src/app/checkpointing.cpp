@@ -233,7 +233,8 @@ std::string Checkpointing::write(const io::DriverState& d,
     }
     // The other ranks in turn, each opening the file while no other process has it open.
     if (ranks > 1) {
-        const std::string tmp = io::checkpoint_path(folder_, name_, d.step) + ".tmp";  // w's
+        // the writer's temporary file, which the other ranks cannot ask rank 0's writer for
+        const std::string tmp = io::checkpoint_path(folder_, name_, d.step) + ".tmp";
         if (me == 0) w->suspend();
         for (int r = 1; r < ranks; ++r) {
             parallel::barrier();

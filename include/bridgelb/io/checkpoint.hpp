@@ -115,12 +115,11 @@ class CheckpointWriter {
     h5::Location part(const std::string& name) { return file_->create_group(name); }
     /// The open file (its root group).
     h5::Location& root() { return *file_; }
-    /// Closes the temporary file without committing it, so that another process (the next
-    /// MPI rank) can open it for writing (h5::File::open_for_update(tmp_path())); resume()
-    /// reopens it here.
+    /// Closes the temporary file (path + ".tmp") without committing it, so that another
+    /// process (the next MPI rank) can open it for writing (h5::File::open_for_update);
+    /// resume() reopens it here.
     void suspend();
     void resume();
-    const std::string& tmp_path() const { return tmp_; }
     /// Marks the file complete, closes it, fsyncs it, renames it into place and fsyncs the
     /// folder. RunError on failure (the previous checkpoint is untouched).
     void commit();

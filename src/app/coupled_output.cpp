@@ -142,11 +142,12 @@ long long CoupledOutput::other_out() const {
     return n;
 }
 
-CoupledOutput::Grains CoupledOutput::gather() const {
+CoupledOutput::Grains CoupledOutput::gather(bool contacts, bool loads) const {
     Grains g;
     if (!divided_) return g;
     g.gathered = parallel::gather_grains(dem_);
-    g.contacts = parallel::gather_contacts(dem_);
+    if (contacts) g.contacts = parallel::gather_contacts(dem_);
+    if (!loads) return g;
     // The hydrodynamic loads of the step (the loop's, laid out as the rank's grains), the
     // owners', in id order as the gathered grains.
     const std::size_t n = dem_.particles().size();
@@ -203,7 +204,7 @@ double CoupledOutput::pressure_drop() {
 void CoupledOutput::monitor() {
     if (divided_) {
         present_ = parallel::sum(std::int64_t(dem_.owned_count()));
-        const Grains g = gather();
+        const Grains g = gather(true, false);
         if (root_) snap_ = study::take_snapshot(p_.frame, g.gathered, g.contacts, bo_, pair_gap_);
     } else {
         present_ = (long long)dem_.particles().size();
@@ -375,7 +376,7 @@ void CoupledOutput::write_grain_frame_pieces(const Grains& g) {
 
 void CoupledOutput::write_grains() {
     grains_out_.last = st_.step;
-    const Grains g = gather();  // divided grains: on rank 0 (collective)
+    const Grains g = gather(true, false);  // divided grains: on rank 0 (collective)
     if (divided_) {
         meta_["time [s]"] = fmt::format("{:.9g}", st_.time);
         return write_grain_frame_pieces(g);
@@ -412,7 +413,7 @@ void CoupledOutput::write_grains() {
 
 void CoupledOutput::write_grains_csv() {
     csv_out_.last = st_.step;
-    const Grains g = gather();  // divided grains: on rank 0 (collective)
+    const Grains g = gather(false, true);  // divided grains: on rank 0 (collective)
     if (!root_) return;
     const auto& P = particles_of(g);
     const std::size_t n = P.size();

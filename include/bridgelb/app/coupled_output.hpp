@@ -77,14 +77,14 @@ class CoupledOutput {
     long long regions_[2] = {0, 0};      // divided: rank 0's wellbore / fracture counts
     long long first_bridge_grains_ = 0;  // divided: rank 0's first bridge's grains
     /// The grains as one rank holds them all: this rank's (replicated), or every rank's own
-    /// gathered on rank 0 in id order with their contacts and loads (divided; collective, the
-    /// other ranks get none).
+    /// gathered on rank 0 in id order, with their contacts and the step's loads when asked
+    /// (divided; collective, the other ranks get none).
     struct Grains {
         dem::Particles gathered;
         std::vector<dem::ContactInfo> contacts;
         std::vector<Vec3> fh, th;
     };
-    Grains gather() const;
+    Grains gather(bool contacts, bool loads) const;
     const dem::Particles& particles_of(const Grains& g) const {
         return divided_ ? g.gathered : dem_.particles();
     }

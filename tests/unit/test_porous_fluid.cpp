@@ -171,19 +171,3 @@ TEST(Simd, StoreXyzInvertsLoadXyz) {
     lbm::simd::store_xyz(out, x, y, z);
     for (int k = 0; k < 24; ++k) EXPECT_EQ(out[k], in[k]) << k;
 }
-
-TEST(Simd, StreamXyzEqualsStoreXyzAtEveryAlignment) {
-    // The porous kernel streams U at 3 × the interior index: 8-, 16-, 32- or 64-byte aligned.
-    alignas(64) double in[24], out[40];
-    for (int k = 0; k < 24; ++k) in[k] = 0.25 - k;
-    lbm::simd::vec8 x, y, z;
-    lbm::simd::load_xyz(in, x, y, z);
-    for (int shift = 0; shift < 8; ++shift) {
-        for (double& o : out) o = -7;
-        lbm::simd::stream_xyz(out + shift, x, y, z);
-        lbm::simd::stream_fence();
-        for (int k = 0; k < 40; ++k)
-            EXPECT_EQ(out[k], k >= shift && k < shift + 24 ? in[k - shift] : -7.0)
-                << "shift " << shift << ", element " << k;
-    }
-}

@@ -137,44 +137,6 @@ inline void store_xyz(double* p, vec8 x, vec8 y, vec8 z) {
     store(p, a), store(p + 8, b), store(p + 16, c);
 }
 
-/// Non-temporal store of 8 doubles at any 8-byte alignment: the widest streaming store the
-/// address allows (64-, 32-byte aligned, else one 8-byte `movnti` per lane). Consecutive calls
-/// on contiguous memory fill whole lines in the write-combining buffers, so no line is read
-/// first.
-inline void stream_unaligned(double* p, vec8 v) {
-#if defined(BRIDGELB_LBM_PLAIN_STORES) || !defined(__AVX__)
-    store(p, v);
-#else
-    const auto addr = reinterpret_cast<std::uintptr_t>(p);
-    if ((addr & 63) == 0) return stream(p, v);
-    if ((addr & 31) == 0) {
-        using v4 = double __attribute__((vector_size(32)));
-        v4 lo, hi;
-        std::memcpy(&lo, &v, 32);
-        std::memcpy(&hi, reinterpret_cast<const char*>(&v) + 32, 32);
-        _mm256_stream_pd(p, (__m256d)lo);
-        _mm256_stream_pd(p + 4, (__m256d)hi);
-        return;
-    }
-#pragma GCC unroll 8
-    for (int j = 0; j < 8; ++j) {
-        long long bits;
-        const double e = v[j];
-        std::memcpy(&bits, &e, 8);
-        _mm_stream_si64(reinterpret_cast<long long*>(p + j), bits);
-    }
-#endif
-}
-
-/// store_xyz with streaming stores, for a field that is written only (the porous branch's
-/// superficial velocity): no read-for-ownership of its lines. Needs stream_fence() before
-/// another thread reads it.
-inline void stream_xyz(double* p, vec8 x, vec8 y, vec8 z) {
-    vec8 a, b, c;
-    interleave_xyz(x, y, z, a, b, c);
-    stream_unaligned(p, a), stream_unaligned(p + 8, b), stream_unaligned(p + 16, c);
-}
-
 /// Number of true lanes of a comparison.
 inline int count(mask8 m) {
     int n = 0;

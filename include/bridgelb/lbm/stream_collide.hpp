@@ -116,7 +116,7 @@ template <bool kPorous = false, bool kDeviation = false, class V>
     const V jy = (f[3] - f[4]) + (f[7] - f[8]) - (f[9] - f[10]) + (f[15] - f[16]) + (f[17] - f[18]);
     const V jz = (f[5] - f[6]) + (f[11] - f[12]) - (f[13] - f[14]) + (f[15] - f[16]) - (f[17] - f[18]);
     c.ir = 1.0 / c.rho;
-    V usq;
+    V usq, vx, vy, vz;
     if constexpr (kPorous) {
         c.ie = 1.0 / eps;
         const V kie = K * c.ie;
@@ -125,8 +125,10 @@ template <bool kPorous = false, bool kDeviation = false, class V>
         c.uy = (jy + 0.5 * Fy) * iden;
         c.uz = (jz + 0.5 * Fz) * iden;
         Fx -= kie * c.ux, Fy -= kie * c.uy, Fz -= kie * c.uz;
-        usq = (c.ux * c.ux + c.uy * c.uy + c.uz * c.uz) * c.ie;
-        c.uF = (c.ux * Fx + c.uy * Fy + c.uz * Fz) * c.ie;
+        // The 1/ε of the quadratic terms taken once, on the interstitial velocity U/ε.
+        vx = c.ux * c.ie, vy = c.uy * c.ie, vz = c.uz * c.ie;
+        usq = c.ux * vx + c.uy * vy + c.uz * vz;
+        c.uF = vx * Fx + vy * Fy + vz * Fz;
     } else {
         c.ux = (jx + 0.5 * Fx) * c.ir;
         c.uy = (jy + 0.5 * Fy) * c.ir;
@@ -140,13 +142,20 @@ template <bool kPorous = false, bool kDeviation = false, class V>
     // c·u and c·F of the odd direction of each pair (1,2), (3,4), …, (17,18).
     const V cu[9] = {c.ux, c.uy, c.uz, c.ux + c.uy, c.ux - c.uy, c.ux + c.uz, c.ux - c.uz, c.uy + c.uz, c.uy - c.uz};
     const V cF[9] = {Fx, Fy, Fz, Fx + Fy, Fx - Fy, Fx + Fz, Fx - Fz, Fy + Fz, Fy - Fz};
+    // Porous cells: c·(U/ε), so that each quadratic term takes its 1/ε without a multiply.
+    V cv[9];
+    if constexpr (kPorous) {
+        const V t[9] = {vx, vy, vz, vx + vy, vx - vy, vx + vz, vx - vz, vy + vz, vy - vz};
+#pragma GCC unroll 9
+        for (int p = 0; p < 9; ++p) cv[p] = t[p];
+    }
 #pragma GCC unroll 9
     for (int p = 0; p < 9; ++p) {
         const double wp = p < 3 ? w1 : w2;
         const V fa = f[2 * p + 1], fb = f[2 * p + 2];
         if constexpr (kPorous) {
-            c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cu[p] * c.ie);
-            c.Sp[p] = wp * (9.0 * cu[p] * cF[p] * c.ie - 3.0 * c.uF);
+            c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cv[p]);
+            c.Sp[p] = wp * (9.0 * cv[p] * cF[p] - 3.0 * c.uF);
         } else {
             c.np[p] = 0.5 * (fa + fb) - wp * (c.A + 4.5 * c.rho * cu[p] * cu[p]);
             c.Sp[p] = wp * (9.0 * cu[p] * cF[p] - 3.0 * c.uF);
@@ -227,6 +236,9 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
     // in FP32 (floats widened to double on load, rounded on store). Builds without AVX use the
     // same cell update in an `omp simd` loop.
     constexpr bool kVec = simd::kHaveVec8;
+    // Prefetch distance of the porous side arrays, in cells (8 blocks: ε and K 8 lines ahead,
+    // F 24); 32 and 128 measured no better.
+    constexpr std::int64_t kPorousPrefetchCells = 64;
     const std::int64_t C = g_.cells;
     std::int64_t rd[Q], wr[Q];  // f_q(x) = pop[rd[q] + x]; f*_q(x) → pop[wr[q] + x]
     for (int q = 0; q < Q; ++q) {
@@ -292,23 +304,33 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
             }
         }
         detail::CellState<V> c;
-        if constexpr (kPorous) {
-            detail::prepare<true, kStoresDeviation>(f, Fx, Fy, Fz, c, load(peps + l), load(pK + l));
+        // U (porous) and u (velocity field) are stored with ordinary stores. Their rows start
+        // at 24·l bytes, which is 64-byte aligned only where the interior row length is a
+        // multiple of 8: streaming stores then fell back to 8- or 32-byte pieces that leave
+        // the write-combining buffers part-filled, and measured slower than reading the lines
+        // for ownership (docs/performance.md, "The porous step's side arrays").
+        auto put_u = [&] {
             if constexpr (kBlock) {
-                // U is written only: streaming stores skip reading its lines first.
-                simd::stream_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
+                simd::store_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
             } else {
                 pU[3 * l] = c.ux, pU[3 * l + 1] = c.uy, pU[3 * l + 2] = c.uz;
             }
+        };
+        if constexpr (kPorous) {
+            if constexpr (kBlock) {
+                // The side arrays (ε, K, F) are four streams beside the 19 populations, and
+                // unaligned to them: software prefetch kPorousPrefetchCells ahead keeps the
+                // hardware's stream trackers for the populations.
+                const std::int64_t a = l + kPorousPrefetchCells;
+                __builtin_prefetch(peps + a), __builtin_prefetch(pK + a);
+                __builtin_prefetch(ff + 3 * a), __builtin_prefetch(ff + 3 * a + 8),
+                    __builtin_prefetch(ff + 3 * a + 16);
+            }
+            detail::prepare<true, kStoresDeviation>(f, Fx, Fy, Fz, c, load(peps + l), load(pK + l));
+            put_u();
         } else {
             detail::prepare<false, kStoresDeviation>(f, Fx, Fy, Fz, c);
-            if (pU) {  // the velocity field of an advected scalar: written only, as U above
-                if constexpr (kBlock) {
-                    simd::stream_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
-                } else {
-                    pU[3 * l] = c.ux, pU[3 * l + 1] = c.uy, pU[3 * l + 2] = c.uz;
-                }
-            }
+            if (pU) put_u();  // the velocity field of an advected scalar
         }
         V op = rx.omega_plus + V{}, om = rx.omega_minus + V{};
         V gam{};  // γ̇ of this step (local policies)
@@ -374,7 +396,7 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
             }
         }
         if constexpr (kVec) {
-            if (kLocal || kPorous || pU) simd::stream_fence();  // γ̇ and U visible before the barrier
+            if (kLocal) simd::stream_fence();  // γ̇ visible before the barrier
         }
     }
     return StepStats{lo, hi};

@@ -237,7 +237,7 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
     // same cell update in an `omp simd` loop.
     constexpr bool kVec = simd::kHaveVec8;
     // Prefetch distance of the porous side arrays, in cells (8 blocks: ε and K 8 lines ahead,
-    // F 24); 32 and 128 measured no better.
+    // F 24 lines); 32, 48, 96 and 128 measured no better.
     constexpr std::int64_t kPorousPrefetchCells = 64;
     const std::int64_t C = g_.cells;
     std::int64_t rd[Q], wr[Q];  // f_q(x) = pop[rd[q] + x]; f*_q(x) → pop[wr[q] + x]
@@ -308,7 +308,7 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
         // at 24·l bytes, which is 64-byte aligned only where the interior row length is a
         // multiple of 8: streaming stores then fell back to 8- or 32-byte pieces that leave
         // the write-combining buffers part-filled, and measured slower than reading the lines
-        // for ownership (docs/performance.md, "The porous step's side arrays").
+        // for ownership (docs/performance-unresolved.md, "Prefetched side arrays").
         auto put_u = [&] {
             if constexpr (kBlock) {
                 simd::store_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
@@ -318,9 +318,9 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
         };
         if constexpr (kPorous) {
             if constexpr (kBlock) {
-                // The side arrays (ε, K, F) are four streams beside the 19 populations, and
-                // unaligned to them: software prefetch kPorousPrefetchCells ahead keeps the
-                // hardware's stream trackers for the populations.
+                // ε, K and F are three read streams beside the 19 populations, at the interior
+                // index (not aligned with them): prefetched kPorousPrefetchCells ahead, they
+                // leave the hardware prefetcher to the populations.
                 const std::int64_t a = l + kPorousPrefetchCells;
                 __builtin_prefetch(peps + a), __builtin_prefetch(pK + a);
                 __builtin_prefetch(ff + 3 * a), __builtin_prefetch(ff + 3 * a + 8),

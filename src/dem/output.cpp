@@ -73,7 +73,7 @@ void write(const std::string& path, vtkPolyData* pd, const std::map<std::string,
     w->SetFileName(tmp.c_str());
     w->SetInputData(pd);
     w->SetDataModeToBinary();
-    w->SetCompressorTypeToZLib();
+    w->SetCompressorTypeToLZ4();  // as the fluid's frames (io/vtk_image.cpp)
     if (w->Write() != 1) throw RunError(fmt::format("VTK could not write '{}'", tmp));
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);

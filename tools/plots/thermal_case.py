@@ -21,17 +21,17 @@ import vti  # noqa: E402
 
 
 def read_vtp_points(path):
-    """Points and point data of a bridgelb particle frame (zlib-compressed binary VTK XML)."""
+    """Points and point data of a bridgelb particle frame (compressed binary VTK XML)."""
     root = ET.parse(path).getroot()
     header_type = root.get("header_type", "UInt32")
-    compressed = root.get("compressor") is not None
+    compressor = root.get("compressor")
     piece = root.find("PolyData/Piece")
     out = {}
     pts = piece.find("Points/DataArray")
-    raw = vti._decode(pts.text or "", header_type, compressed)
+    raw = vti._decode(pts.text or "", header_type, compressor)
     out["points"] = np.frombuffer(raw, dtype=vti._DTYPES[pts.get("type")]).reshape(-1, 3)
     for da in piece.find("PointData").iter("DataArray"):
-        raw = vti._decode(da.text or "", header_type, compressed)
+        raw = vti._decode(da.text or "", header_type, compressor)
         a = np.frombuffer(raw, dtype=vti._DTYPES[da.get("type")])
         nc = int(da.get("NumberOfComponents", "1"))
         out[da.get("Name")] = a.reshape(-1, nc) if nc > 1 else a

@@ -218,6 +218,21 @@ inline simd::vec8 policy_nu(const Visc& visc, simd::vec8 g) {
     }
 }
 
+/// U (porous) or u (the velocity field) of one cell or of 8, as (x, y, z) triples, with
+/// ordinary stores. Their rows start at 24·l bytes, which is 64-byte aligned only where the
+/// interior row length is a multiple of 8: streaming stores then fell back to 8- or 32-byte
+/// pieces that leave the write-combining buffers part-filled, and measured slower than reading
+/// the lines for ownership (docs/performance-unresolved.md, "Prefetched side arrays"). Values,
+/// not the cell state, are passed: a reference to it would keep it in memory.
+template <class V>
+[[gnu::always_inline]] inline void store_velocity(double* p, V x, V y, V z) {
+    if constexpr (std::is_same_v<V, simd::vec8>) {
+        simd::store_xyz(p, x, y, z);
+    } else {
+        p[0] = x, p[1] = y, p[2] = z;
+    }
+}
+
 inline int count_true(bool b) { return b; }
 inline int count_true(simd::mask8 m) { return simd::count(m); }
 
@@ -304,18 +319,6 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
             }
         }
         detail::CellState<V> c;
-        // U (porous) and u (velocity field) are stored with ordinary stores. Their rows start
-        // at 24·l bytes, which is 64-byte aligned only where the interior row length is a
-        // multiple of 8: streaming stores then fell back to 8- or 32-byte pieces that leave
-        // the write-combining buffers part-filled, and measured slower than reading the lines
-        // for ownership (docs/performance-unresolved.md, "Prefetched side arrays").
-        auto put_u = [&] {
-            if constexpr (kBlock) {
-                simd::store_xyz(pU + 3 * l, c.ux, c.uy, c.uz);
-            } else {
-                pU[3 * l] = c.ux, pU[3 * l + 1] = c.uy, pU[3 * l + 2] = c.uz;
-            }
-        };
         if constexpr (kPorous) {
             if constexpr (kBlock) {
                 // ε, K and F are three read streams beside the 19 populations, at the interior
@@ -327,10 +330,10 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
                     __builtin_prefetch(ff + 3 * a + 16);
             }
             detail::prepare<true, kStoresDeviation>(f, Fx, Fy, Fz, c, load(peps + l), load(pK + l));
-            put_u();
+            detail::store_velocity(pU + 3 * l, c.ux, c.uy, c.uz);
         } else {
             detail::prepare<false, kStoresDeviation>(f, Fx, Fy, Fz, c);
-            if (pU) put_u();  // the velocity field of an advected scalar
+            if (pU) detail::store_velocity(pU + 3 * l, c.ux, c.uy, c.uz);  // of an advected scalar
         }
         V op = rx.omega_plus + V{}, om = rx.omega_minus + V{};
         V gam{};  // γ̇ of this step (local policies)

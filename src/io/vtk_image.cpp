@@ -73,7 +73,7 @@ void write_vti(const std::string& path, const ImageData& img) {
     w->SetFileName(tmp.c_str());
     w->SetInputData(grid);
     w->SetDataModeToBinary();
-    // LZ4: a quickstart frame (270 000 cells, 8 arrays) writes in 0.05 s against zlib's 0.27 s,
+    // LZ4: a quickstart frame (270 000 cells, 7 arrays) writes in 0.05 s against zlib's 0.27 s,
     // 8 % larger (docs/performance.md, "Frames with LZ4"). ParaView and VTK read either.
     w->SetCompressorTypeToLZ4();
     if (w->Write() != 1)

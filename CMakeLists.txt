@@ -112,6 +112,12 @@ foreach(m ${BRIDGELB_MODULES})
     target_link_libraries(bridgelb_${m} INTERFACE ${deps})
   endif()
 endforeach()
+# The enclosed-fluid sums (src/ibm/coupling.cpp) are made by one lattice in one loop and, on
+# ranks, for a grain straddling a cut, from per-cell terms in another: they give the same bits
+# only if every operation is rounded as written, so that file is compiled without contracting
+# a·b + c into fused multiply-adds (the compiler contracted the two loops differently).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/ibm/coupling.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
 # Third-party libraries come with core, so every module may use them.
 target_link_libraries(bridgelb_core INTERFACE
   OpenMP::OpenMP_CXX Eigen3::Eigen hdf5::hdf5

@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+// Compiled with -ffp-contract=off (CMakeLists.txt): internal_momentum's sums and the per-cell
+// terms completed on ranks (enclosed_terms, ResolvedCoupling::enclosed) are the same source
+// expressions, and so the same bits, only when no multiply-add is fused but those written as
+// std::fma.
+
 namespace bridgelb::ibm {
 
 namespace {
@@ -86,7 +91,8 @@ void enclosed_terms(const lbm::Fluid<Real>& fl, const Body& b, const Place& plac
         double j[3] = {0, 0, 0};
         for (int q = 1; q < Q; ++q) {
             const double f = lbm::Fluid<Real>::value_of(pop[fl.slot(q, idx)], q);
-            j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+            j[0] = std::fma(cx[q], f, j[0]), j[1] = std::fma(cy[q], f, j[1]),
+            j[2] = std::fma(cz[q], f, j[2]);  // as internal_momentum
         }
         const V3 r{cells[k][0] - b.x[0], cells[k][1] - b.x[1], cells[k][2] - b.x[2]};
         const double phi = cell_solid_fraction(norm(r), b.radius);
@@ -112,7 +118,9 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
     const lbm::Grid& g = fl.grid();
     const auto body = fl.body_force();
     const std::span<const double> field = fl.force_field();
-    linear = {0, 0, 0}, angular = {0, 0, 0};
+    // Summed in locals: the callers' outputs are neighbouring elements of one vector, and
+    // threads adding into one cache line per cell took turns holding it.
+    V3 sum_linear{0, 0, 0}, sum_angular{0, 0, 0};
     const bool any_solid = fl.fluid_cells() != g.interior_cells();
     // A global coordinate's cell on this fluid (clamped into it: prefetches only).
     auto wrap = [&](int c, int a) { return std::clamp(place.local(c, a), 0, n[a] - 1); };
@@ -174,7 +182,9 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
 #pragma omp simd
                     for (int k = 0; k < len; ++k) {
                         const double f = lbm::Fluid<Real>::value_of(p[k], q);
-                        jx[k] += ex * f, jy[k] += ey * f, jz[k] += ez * f;
+                        // fused explicitly (this file contracts nothing), as enclosed_terms
+                        jx[k] = std::fma(ex, f, jx[k]), jy[k] = std::fma(ey, f, jy[k]),
+                        jz[k] = std::fma(ez, f, jz[k]);
                     }
                 }
                 for (int k = 0; k < len; ++k) {
@@ -189,12 +199,13 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
                             phi *
                             (j[a] -
                              0.5 * (body[a] + (has_field ? field[3 * lin + std::size_t(a)] : 0.0)));
-                    linear += pm;
-                    angular += cross(r, pm);
+                    sum_linear += pm;
+                    sum_angular += cross(r, pm);
                 }
                 x0 += len;
             }
         }
+    linear = sum_linear, angular = sum_angular;
 }
 
 template <class Real>
@@ -229,10 +240,16 @@ void ResolvedCoupling::enclosed(const lbm::Fluid<Real>& fl, std::span<const Body
     ang.assign(bodies.size(), V3{0, 0, 0});
     const std::int64_t nb = std::int64_t(bodies.size());
     const BlockFrame& frame = forcing_.frame();
+    // Largest first (the work of a body grows as R³), so that no large one is left to the end.
+    std::vector<std::size_t> order(bodies.size());
+    for (std::size_t b = 0; b < order.size(); ++b) order[b] = b;
+    std::ranges::stable_sort(
+        order, [&](std::size_t a, std::size_t b) { return bodies[a].radius > bodies[b].radius; });
 #pragma omp parallel for schedule(dynamic)
-    for (std::int64_t b = 0; b < nb; ++b)
-        internal_momentum(fl, bodies[std::size_t(b)], lin[std::size_t(b)], ang[std::size_t(b)],
-                          frame);
+    for (std::int64_t k = 0; k < nb; ++k) {
+        const std::size_t b = order[std::size_t(k)];
+        internal_momentum(fl, bodies[b], lin[b], ang[b], frame);
+    }
     if (!frame.decomposed()) return;
     // On a block: a body whose cells lie in one block has its sums from that block (the others
     // give zero); a body straddling a cut gets each cell's term from the rank holding it, added

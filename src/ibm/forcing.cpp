@@ -3,11 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <string>
 
 #include "bridgelb/core/error.hpp"
 
@@ -31,22 +32,41 @@ void MultiDirectForcing::prepare(std::int64_t cells, int threads) {
     for (auto* v : {&mx_, &mub_, &mf_, &dfm_}) v->resize(nm);
     mdv_.resize(nm), mrho_.resize(nm);
     if (frame_.decomposed()) straddles_.resize(nm), at_.resize(nm + 1);
-    m_lin_.resize(ne), m_w_.resize(ne), m_slot_.resize(ne);
+    // Each entry's cell (phase 1) and then its slot (phase 4) share one 32-bit array: the entry
+    // arrays are the forcing's memory traffic.
+    if (cells > std::numeric_limits<int>::max() ||
+        ne + 1 > std::size_t(std::numeric_limits<int>::max()))
+        throw InputError("ibm: " + std::to_string(cells) + " lattice cells and " +
+                         std::to_string(ne) +
+                         " marker stencil entries; the immersed boundary indexes both with 32 "
+                         "bits (at most 2^31 − 1 each): use a smaller lattice or fewer grains");
+    m_w_.resize(ne), m_slot_.resize(ne);
     // Slot buffers: at most one slot per stencil entry, and one more: the dummy slot (ρ = 1,
     // u = 0, weight 0) that dropped entries point at.
     const std::size_t ms = ne + 1;  // + the dummy slot of dropped entries
     grow(cell_, ms), grow(crho_, ms), grow(cu_, ms), grow(cf_, ms), grow(fs_, ms), grow(plain_, ms),
         grow(cidx_, ms);
     bz_.resize(2 * nb);
+    largest_first_.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) largest_first_[b] = b;
+    std::ranges::stable_sort(largest_first_, [&](std::size_t a, std::size_t b) {
+        return body_first_[a + 1] - body_first_[a] > body_first_[b + 1] - body_first_[b];
+    });
     if (tbuf_.size() < std::size_t(threads)) tbuf_.resize(std::size_t(threads));
     // One mark count per thread, 64 bytes apart (no shared cache line).
     tstride_ = 8;
     tcount_.assign(std::size_t(threads) * tstride_, 0),
         slip_part_.assign(2 * std::size_t(threads), 0.0);
     if (std::int64_t(slot_of_.size()) != cells) slot_of_.assign(std::size_t(cells), -1);
-    if (std::int64_t(mark_.size()) != cells) mark_.assign(std::size_t(cells), 0), epoch_ = 0;
-    if (++epoch_ == 0)
-        std::ranges::fill(mark_, std::uint8_t(0)), epoch_ = 1;  // wrapped: marks reset
+    // The threads' own maps hold marks of earlier epochs only, unless the epoch restarts: then
+    // they are cleared with mark_.
+    if (threads > 1 && tmark_.size() < std::size_t(threads)) tmark_.resize(std::size_t(threads));
+    bool restart = false;
+    if (std::int64_t(mark_.size()) != cells)
+        mark_.assign(std::size_t(cells), 0), epoch_ = 0, restart = true;
+    if (++epoch_ == 0) std::ranges::fill(mark_, std::uint8_t(0)), epoch_ = 1, restart = true;
+    for (auto& own : tmark_)
+        if (restart || std::int64_t(own.size()) != cells) own.assign(std::size_t(cells), 0);
 }
 
 MultiDirectForcing::Gain MultiDirectForcing::gain() const {
@@ -205,9 +225,15 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
 
         // 1. Per body, per marker: position, rigid-body velocity, its W³ stencil cells and
         //    normalised weights (a dropped cell — outside, wall ghost, solid — keeps weight
-        //    0 and cell −1), and a mark on each cell used.
-#pragma omp for schedule(dynamic)
-        for (std::int64_t bi = 0; bi < nb; ++bi) {
+        //    0 and cell −1), and a mark on each cell used, in this thread's own map: one
+        //    shared map made the threads take turns holding its lines (a line is 64 cells of
+        //    a row, and grains in contact share rows), 0.25 of the phase at 2 threads.
+        std::uint8_t* const own_mark = T > 1 ? tmark_[std::size_t(t)].data() : mark_.data();
+        std::int64_t mark_lo = cells, mark_hi = -1;  // the range of this thread's marks
+        //    The bodies are taken largest first, so that no large one is left to the end.
+#pragma omp for schedule(dynamic) nowait
+        for (std::int64_t oi = 0; oi < nb; ++oi) {
+            const std::int64_t bi = std::int64_t(largest_first_[std::size_t(oi)]);
             const Body& B = bodies[std::size_t(bi)];
             const MarkerShell& sh = shells_[std::size_t(bi)];
             std::size_t m = body_first_[std::size_t(bi)];
@@ -255,17 +281,11 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                                  flags[std::size_t(row + c0[0][kx])] == lbm::kFluid)) {
                                 lin = row + c0[0][kx];
                                 w = phi[0][kx] * phi[1][ky] * phi[2][kz];
-                                // Most cells are marked already (≈ 6.6 entries a cell): a plain
-                                // load first, so a shared line is written only for new marks.
-                                // Threads may mark one cell together (the same value): relaxed
-                                // stores, no exchange (a locked exchange drained the store
-                                // buffer of these entries' stores: 18 % of the call at 2
-                                // threads); the marks are counted in phase 2 instead.
-                                std::atomic_ref<std::uint8_t> mk(mark_[std::size_t(lin)]);
-                                if (mk.load(std::memory_order_relaxed) != epoch)
-                                    mk.store(epoch, std::memory_order_relaxed);
+                                own_mark[std::size_t(lin)] = epoch;
+                                mark_lo = std::min(mark_lo, lin), mark_hi = std::max(mark_hi, lin);
                             }
-                            m_lin_[first + std::size_t(e)] = lin, m_w_[first + std::size_t(e)] = w;
+                            m_slot_[first + std::size_t(e)] = int(lin),
+                                            m_w_[first + std::size_t(e)] = w;
                             wsum += w;
                         }
                     }
@@ -277,14 +297,34 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             }
             bz_[2 * std::size_t(bi)] = zlo, bz_[2 * std::size_t(bi) + 1] = zhi;
         }
+        tbuf_[std::size_t(t)].mark_lo = mark_lo, tbuf_[std::size_t(t)].mark_hi = mark_hi;
+#pragma omp barrier
 #pragma omp master
         t1 = clock::now();
 
         // 2. Number the marked cells in ascending linear index (the predictor then walks the
         //    population arrays in memory order): each thread counts the marks of its block of
         //    the map (8 at a time), then numbers them after those of the blocks before it.
+        //    First the threads' maps are merged into mark_ on this block of it, where any
+        //    thread marked (elsewhere mark_ holds earlier epochs only).
         constexpr std::uint64_t kOnes = 0x0101010101010101ull;
         const std::int64_t clo = std::min(cells, t * chunk), chi = std::min(cells, clo + chunk);
+        if (T > 1) {
+            std::int64_t lo = cells, hi = -1;
+            for (int k = 0; k < T; ++k)
+                lo = std::min(lo, tbuf_[std::size_t(k)].mark_lo),
+                hi = std::max(hi, tbuf_[std::size_t(k)].mark_hi);
+            lo = std::max(lo, clo), hi = std::min(hi + 1, chi);
+            std::uint8_t* const merged = mark_.data();
+            const std::uint8_t* const first = tmark_[0].data();
+            for (std::int64_t i = lo; i < hi; ++i)
+                merged[i] = first[i] == epoch ? epoch : std::uint8_t(0);
+            for (int k = 1; k < T; ++k) {
+                const std::uint8_t* const other = tmark_[std::size_t(k)].data();
+                for (std::int64_t i = lo; i < hi; ++i)
+                    merged[i] = other[i] == epoch ? epoch : merged[i];
+            }
+        }
         {
             std::int64_t c = 0, i = clo;
             for (; i < chi && (i & 7); ++i) c += mark_[std::size_t(i)] == epoch;
@@ -546,7 +586,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
             double* term = dec ? exact_.data() + at_[std::size_t(m)] : nullptr;
             double r = 0;
             for (std::size_t k = k0; k < k0 + std::size_t(W3); ++k) {
-                const std::int64_t lin = m_lin_[k];
+                const int lin = m_slot_[k];  // phase 1's cell, replaced by its slot
                 const int sl = lin >= 0 ? slot_of_[std::size_t(lin)] : int(total);
                 m_slot_[k] = sl;
                 r = std::fma(m_w_[k], crho_[std::size_t(sl)], r);  // as interpolate()
@@ -634,7 +674,7 @@ void MultiDirectForcing::apply(lbm::Fluid<Real>& fl, std::span<const Body> bodie
                     }
                     const std::size_t k0 = std::size_t(m * W3);
                     for (int k = 0; k < W3; ++k) {  // this block's entries' velocities
-                        const bool mine = m_lin_[k0 + std::size_t(k)] >= 0;
+                        const bool mine = m_slot_[k0 + std::size_t(k)] != int(total);
                         const V3& c = cu_[std::size_t(m_slot_[k0 + std::size_t(k)])];
                         for (int a = 0; a < 3; ++a) term[3 * k + a] = mine ? c[a] : 0.0;
                     }

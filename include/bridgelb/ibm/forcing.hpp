@@ -193,12 +193,13 @@ private:
     // dummy slot)
     int stride_ = 27;
     bool any_solid_ = false;  // the fluid has solid cells (stencil and predictor check flags)
-    std::vector<std::int64_t> m_lin_;
-    std::vector<int> m_slot_;
+    std::vector<int>
+        m_slot_;  // per entry: its interior cell (−1: dropped) until phase 4, then its slot
     std::vector<double> m_w_;
     std::vector<std::int64_t> tcount_;  // per thread: the marks in its block of the map
     std::size_t tstride_ = 0;           // tcount_ entries apart (padded: no shared cache line)
     std::vector<int> bz_;               // per body: unwrapped z range of its stencils (lo, hi)
+    std::vector<std::size_t> largest_first_;  // the bodies by marker count, most first
     std::vector<V3> dfm_;
     // stencil cells (slots)
     // Slot buffers are over-sized (grow-only); slots [0, ns_) are this call's.
@@ -208,15 +209,17 @@ private:
     std::vector<V3> cu_, cf_, fs_;       // u*, total force, this sweep's spread
     std::vector<int> slot_of_;           // dense map cell → slot (valid at this call's cells)
     std::vector<std::uint8_t> mark_;     // == epoch_: cell in this call's stencil
+    std::vector<std::vector<std::uint8_t>> tmark_;  // per thread: the marks it made (== epoch_)
     std::uint8_t epoch_ = 0;
     std::vector<std::uint8_t> plain_;    // stencil cell with fluid all round
     std::vector<std::int64_t> cidx_;     // padded Grid index of each stencil cell
     // Per thread (one cache line each, as push_back writes the vector itself): its stencil
     // cells without fluid all round, the raw_populations() place of each one's 19
-    // pre-collision populations (Q per cell), and the runs of its cells with fluid all round
-    // at consecutive padded indices (first slot, length).
+    // pre-collision populations (Q per cell), the runs of its cells with fluid all round
+    // at consecutive padded indices (first slot, length), and the range of its marks.
     struct alignas(64) ThreadBuf {
         std::vector<std::int64_t> slot, src, run;
+        std::int64_t mark_lo = 0, mark_hi = -1;  // the range of its marks in this call
     };
     std::vector<ThreadBuf> tbuf_;
     std::vector<std::int64_t> written_;  // cells written into the field last time, [0, nw_)

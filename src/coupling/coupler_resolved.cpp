@@ -51,6 +51,9 @@ class ResolvedCoupler final : public Coupler {
         local_ = mud_ && !std::holds_alternative<rheology::Newtonian>(s_.mud->law);
         if (local_) fl.reset_local_viscosity(conv_.lattice_viscosity());
         internal_ = in.c.flag("coupling.internal_momentum");
+        // The enclosed-fluid sums read the kernel's j + F/2 (3 values a cell, 24 B a cell more
+        // written by each step) instead of gathering 18 populations a cell.
+        if (internal_) fl.enable_momentum_field();
         if (decomposed()) decompose();
         mass0_ = parallel::sum(fl.total_mass());
         rho_f_ = in.c.real("fluid.density");

@@ -76,6 +76,7 @@ void enclosed_terms(const lbm::Fluid<Real>& fl, const Body& b, const Place& plac
     const Real* pop = fl.raw_populations().data();
     const auto body = fl.body_force();
     const std::span<const double> field = fl.force_field();
+    const std::span<const double> momentum = fl.momentum_field();
     const bool has_field = !field.empty();
     for (std::size_t k = 0; k < cells.size(); ++k) {
         int c[3];
@@ -88,14 +89,19 @@ void enclosed_terms(const lbm::Fluid<Real>& fl, const Body& b, const Place& plac
         if (!mine || !fl.is_fluid(c[0], c[1], c[2])) continue;
         const std::int64_t idx = fl.grid().index(c[0], c[1], c[2]);
         const std::size_t lin = std::size_t(fl.grid().linear(c[0], c[1], c[2]));
+        const V3 r{cells[k][0] - b.x[0], cells[k][1] - b.x[1], cells[k][2] - b.x[2]};
+        const double phi = cell_solid_fraction(norm(r), b.radius);
+        if (!momentum.empty()) {  // as internal_momentum
+            for (int a = 0; a < 3; ++a)
+                out[3 * k + std::size_t(a)] = phi * momentum[3 * lin + std::size_t(a)];
+            continue;
+        }
         double j[3] = {0, 0, 0};
         for (int q = 1; q < Q; ++q) {
             const double f = lbm::Fluid<Real>::value_of(pop[fl.slot(q, idx)], q);
             j[0] = std::fma(cx[q], f, j[0]), j[1] = std::fma(cy[q], f, j[1]),
             j[2] = std::fma(cz[q], f, j[2]);  // as internal_momentum
         }
-        const V3 r{cells[k][0] - b.x[0], cells[k][1] - b.x[1], cells[k][2] - b.x[2]};
-        const double phi = cell_solid_fraction(norm(r), b.radius);
         for (int a = 0; a < 3; ++a)
             out[3 * k + std::size_t(a)] =
                 phi *
@@ -113,8 +119,12 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) lo[a] = int(std::floor(b.x[a] - b.radius - 1)), hi[a] = int(std::ceil(b.x[a] + b.radius + 1));
     // Post-collision populations: Σ cᵢ fᵢ = ρu + F/2 (Guo), so ρu = Σ cᵢ fᵢ − F/2, F the force of
-    // the step just taken (body force + field).
+    // the step just taken (body force + field). Or, when the fluid keeps it, the momentum field
+    // the step's kernel wrote (j + F/2 of the velocity it collided with: the same in exact
+    // arithmetic), 3 values a cell instead of 18 populations.
     const Real* pop = fl.raw_populations().data();
+    const std::span<const double> momentum = fl.momentum_field();
+    const double* const mom = momentum.empty() ? nullptr : momentum.data();
     const lbm::Grid& g = fl.grid();
     const auto body = fl.body_force();
     const std::span<const double> field = fl.force_field();
@@ -142,6 +152,13 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
         int xa, xb;
         if (z > hi[2] || !row_range(y, z, xa, xb)) return;
         const int yw = wrap(y, 1), zw = wrap(z, 2);
+        if (mom) {  // the row's 3 values a cell, a line (8 values) at a time
+            const std::int64_t l0 = 3 * g.linear(wrap(xa, 0), yw, zw),
+                               l1 = 3 * g.linear(wrap(xb, 0), yw, zw) + 2;
+            for (std::int64_t l = l0; l <= l1 + 7; l += 8)
+                __builtin_prefetch(mom + std::min(l, l1));
+            return;
+        }
         for (int x = xa; x <= xb + 7; x += 8) {
             const std::int64_t in = g.index(wrap(std::min(x, xb), 0), yw, zw);
             for (int q = 1; q < Q; ++q) __builtin_prefetch(pop + fl.slot(q, in));
@@ -175,6 +192,19 @@ void internal_momentum(const lbm::Fluid<Real>& fl, const Body& b, V3& linear, V3
                 }
                 const int len = std::min({xb - x0 + 1, n[0] - c0, kSeg});
                 const std::int64_t idx0 = g.index(c0, yw, zw), lin0 = g.linear(c0, yw, zw);
+                if (mom) {
+                    for (int k = 0; k < len; ++k) {
+                        const V3 r{x0 + k - b.x[0], y - b.x[1], z - b.x[2]};
+                        const double phi = cell_solid_fraction(norm(r), b.radius);
+                        if (phi <= 0 || (any_solid && !fl.is_fluid(c0 + k, yw, zw))) continue;
+                        const double* m = mom + 3 * (lin0 + k);
+                        const V3 pm{phi * m[0], phi * m[1], phi * m[2]};
+                        sum_linear += pm;
+                        sum_angular += cross(r, pm);
+                    }
+                    x0 += len;
+                    continue;
+                }
                 for (int k = 0; k < len; ++k) jx[k] = 0, jy[k] = 0, jz[k] = 0;
                 for (int q = 1; q < Q; ++q) {
                     const Real* __restrict p = pop + fl.slot(q, idx0);

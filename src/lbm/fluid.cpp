@@ -99,6 +99,9 @@ template <class Real>
 void Fluid<Real>::disable_force_field() {
     field_.clear();
     field_.shrink_to_fit();
+    // The kernels without a force field do not write the momentum field: it goes too (its
+    // readers then sum the populations).
+    momentum_.clear(), momentum_.shrink_to_fit();
     for (auto* v : {&force_block_, &force_all_}) v->clear(), v->shrink_to_fit();
     force_blocks_set_.clear();
     force_sparse_ = false;
@@ -130,6 +133,10 @@ void Fluid<Real>::set_slit_shear_factor(std::span<const double> a) {
 
 template <class Real>
 void Fluid<Real>::enable_porous() {
+    if (!momentum_.empty())
+        throw InputError(
+            "lbm: the porous formulation with the momentum field enabled (the field is the plain "
+            "formulation's; the resolved mode's immersed boundary enables it)");
     const std::size_t n = std::size_t(g_.interior_cells());
     enable_force_field();
     if (eps_.empty()) {
@@ -161,6 +168,30 @@ void Fluid<Real>::enable_velocity_field() {
     if (porous() || !velocity_.empty()) return;
     velocity_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
     fill_velocity(velocity_);
+}
+
+template <class Real>
+void Fluid<Real>::enable_momentum_field() {
+    if (porous())
+        throw InputError(
+            "lbm: the momentum field is the plain formulation's (in porous mode the kernel stores "
+            "the superficial velocity U instead: porous_velocity())");
+    if (!momentum_.empty()) return;
+    enable_force_field();  // the kernels that write the field are the ones with a force field
+    momentum_.assign(std::size_t(3 * g_.interior_cells()), 0.0);
+    for (int z = 0; z < g_.nz; ++z)
+        for (int y = 0; y < g_.ny; ++y)
+            for (int x = 0; x < g_.nx; ++x) {
+                const std::int64_t lin = g_.linear(x, y, z), idx = g_.index(x, y, z);
+                if (flag_[lin] != kFluid) continue;
+                double j[3] = {0, 0, 0};
+                for (int q = 1; q < Q; ++q) {
+                    const double f = value_of(pop_[slot(q, idx)], q);
+                    j[0] += cx[q] * f, j[1] += cy[q] * f, j[2] += cz[q] * f;
+                }
+                for (int a = 0; a < 3; ++a)
+                    momentum_[std::size_t(3 * lin + a)] = j[a] - 0.5 * force_at(lin, a);
+            }
 }
 
 template <class Real>

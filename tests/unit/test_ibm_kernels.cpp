@@ -1,6 +1,7 @@
 // Unit tests of the immersed-boundary building blocks: delta kernels, markers, forcing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -145,6 +146,41 @@ TEST(IbmCoupling, InternalMomentumOfUniformFlow) {
     EXPECT_NEAR(lin[0] / (0.01 * V), 1.0, 0.02);
     EXPECT_NEAR(lin[1] / (-0.02 * V), 1.0, 0.02);
     EXPECT_LT(norm(ang), 1e-12);
+}
+
+// The momentum field (j + F/2, written by the kernel) and the 18 post-collision populations
+// (Σ cᵢ f*ᵢ − F/2) are the same momentum in exact arithmetic: a sheared, forced flow with a
+// wall, a few steps on, gives the same enclosed momenta to rounding, and keeping the field
+// leaves the step bitwise as it was.
+TEST(IbmCoupling, InternalMomentumFromTheMomentumFieldIsThePopulations) {
+    auto with = quiescent_box(20), without = quiescent_box(20);
+    with.enable_momentum_field();
+    for (auto* fl : {&with, &without}) {
+        fl->set_face(lbm::z_lo, lbm::FaceCondition::wall());
+        fl->set_face(lbm::z_hi, lbm::FaceCondition::wall());
+        fl->initialise([](int, int, int z, double& rho, std::array<double, 3>& u) {
+            rho = 1.0 + 0.001 * z, u = {0.002 * z, -0.001 * z, 0.0005};
+        });
+        fl->enable_force_field();
+        auto F = fl->force_field();
+        for (std::size_t i = 0; i < F.size(); ++i) F[i] = 1e-5 * std::sin(0.37 * double(i));
+        for (int s = 0; s < 3; ++s) fl->step();
+    }
+    const auto pw = with.raw_populations(), po = without.raw_populations();
+    ASSERT_EQ(pw.size(), po.size());
+    EXPECT_TRUE(std::equal(pw.begin(), pw.end(), po.begin()));
+    for (const Body& b : {Body{{9.3, 10.1, 9.6}, {0, 0, 0}, {0, 0, 0}, 5.0},
+                          Body{{9.7, 9.2, 3.1}, {0, 0, 0}, {0, 0, 0}, 4.0}}) {  // cut by the wall
+        V3 lf, af, lp, ap;
+        internal_momentum(with, b, lf, af);
+        internal_momentum(without, b, lp, ap);
+        ASSERT_GT(norm(ap), 1e-3);  // sheared: the angular momentum is not trivial
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_NEAR(lf[a], lp[a], 1e-13 * norm(lp)) << a;
+            EXPECT_NEAR(af[a], ap[a], 1e-13 * norm(ap)) << a;
+        }
+    }
+    EXPECT_THROW(with.enable_porous(), InputError);
 }
 
 // The sweeps map the marker slip e to (1 − A) e and diverge once an eigenvalue of A passes 2

@@ -191,6 +191,19 @@ public:
     bool has_velocity_field() const { return porous() || !velocity_.empty(); }
     std::span<const double> velocity_field() const { return porous() ? std::span<const double>(porous_u_) : std::span<const double>(velocity_); }
 
+    // ---- momentum field for sums over many cells -----------------------------------------
+    /// ρu of every interior cell at the last collision (3 per cell, x fastest; solid cells 0),
+    /// the momentum of the velocity the collision used, u = (j + F/2)/ρ, which is Σ cᵢ f*ᵢ − F/2
+    /// of the populations it wrote (Guo forcing) to rounding; written by the kernel as it
+    /// collides, so that a sum
+    /// over a grain's cells (ibm::internal_momentum) reads 3 values a cell instead of 18
+    /// populations. Off by default (no cost; plain formulation only: InputError in porous
+    /// mode); enabling it enables the force field (the kernels without one do not write it)
+    /// and fills it from the present populations (Σ cᵢ f*ᵢ − F/2).
+    void enable_momentum_field();
+    bool has_momentum_field() const { return !momentum_.empty(); }
+    std::span<const double> momentum_field() const { return momentum_; }
+
     // ---- geometry and boundaries --------------------------------------------------------
     void set_face(Face f, const FaceCondition& c);
     const FaceCondition& face(Face f) const { return faces_[f]; }
@@ -412,6 +425,8 @@ private:
     std::vector<double, detail::LatticeAllocator<double>> eps_, drag_K_, porous_u_;
     // enable_velocity_field(): u of the last collision (plain formulation), or empty.
     std::vector<double, detail::LatticeAllocator<double>> velocity_;
+    // enable_momentum_field(): j + F/2 of the last collision, or empty.
+    std::vector<double, detail::LatticeAllocator<double>> momentum_;
     RunSet runs_;                                // every run
     RunSet runs_before_halo_, runs_after_halo_;  // the overlapped step's two parts
     std::array<std::vector<Link>, 2> links_;     // by step parity; links_after_halo_ on are late

@@ -275,6 +275,8 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
     // U of the porous formulation, or u of the plain one when the velocity field is enabled
     // (null otherwise: nothing stored).
     double* __restrict pU = kPorous ? porous_u_.data() : (velocity_.empty() ? nullptr : velocity_.data());
+    // j + F/2 when the momentum field is enabled (plain formulation only).
+    double* __restrict pM = kPorous || momentum_.empty() ? nullptr : momentum_.data();
     // Per 8-cell block: read the field (1) or not (0); all ones unless a support is declared.
     const std::uint8_t* __restrict fblk = force_sparse_ ? force_block_.data() : force_all_.data();
     // ν per cell in the padded Grid layout, read and rewritten in place; γ̇ streamed out.
@@ -334,6 +336,11 @@ StepStats Fluid<Real>::kernel(const Visc& visc, const RunSet& set) {
         } else {
             detail::prepare<false, kStoresDeviation>(f, Fx, Fy, Fz, c);
             if (pU) detail::store_velocity(pU + 3 * l, c.ux, c.uy, c.uz);  // of an advected scalar
+            // Of sums over cells: ρu. Only the kernels with a force field test for it (the
+            // immersed boundary's): the test in the others cost bench lbm 2–5 %.
+            if constexpr (kField)
+                if (pM)
+                    detail::store_velocity(pM + 3 * l, c.rho * c.ux, c.rho * c.uy, c.rho * c.uz);
         }
         V op = rx.omega_plus + V{}, om = rx.omega_minus + V{};
         V gam{};  // γ̇ of this step (local policies)
